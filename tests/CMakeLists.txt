@@ -1,0 +1,17 @@
+include(GoogleTest)
+
+# riemesh_test(NAME SOURCE... LIBS lib...): one GoogleTest executable, tests discovered by ctest.
+function(riemesh_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main riemesh::warnings)
+  target_compile_definitions(${name} PRIVATE
+    RIEMESH_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
+    RIEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${name})
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(fastmarch)
+add_subdirectory(imaging)
+add_subdirectory(tools)

@@ -1,0 +1,73 @@
+#include "riemesh/core/trimesh.hpp"
+#include "riemesh/core/error.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace riemesh::core;
+
+namespace {
+TriMesh square() {
+    TriMesh m;
+    m.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    m.triangles = {{0, 1, 2}, {0, 2, 3}};
+    return m;
+}
+}  // namespace
+
+TEST(TriMesh, ValidSquare) {
+    const TriMesh m = square();
+    EXPECT_TRUE(checkMesh(m).ok()) << checkMesh(m).summary();
+    EXPECT_NEAR(m.doubleArea(0), 1.0, 1e-15);
+    EXPECT_NO_THROW(validateMesh(m, "square"));
+}
+
+TEST(TriMesh, DetectsEachProblem) {
+    TriMesh m = square();
+    m.triangles[1] = {0, 3, 2};  // clockwise
+    MeshCheck c = checkMesh(m);
+    EXPECT_EQ(c.inverted, 1u);
+    EXPECT_EQ(c.nonManifoldEdges, 1u);  // edge 0-2 used twice in the same direction
+    EXPECT_EQ(c.firstBadTriangles, std::vector<std::size_t>{1});
+
+    m = square();
+    m.triangles.push_back({0, 1, 7});
+    EXPECT_EQ(checkMesh(m).outOfRange, 1u);
+
+    m = square();
+    m.vertices.push_back({5, 5});
+    EXPECT_EQ(checkMesh(m).unreferenced, 1u);
+    EXPECT_NO_THROW(validateMesh(m, "m", true));
+    EXPECT_THROW(validateMesh(m, "m"), InputError);
+
+    m = square();
+    m.vertices.push_back({2, 0});
+    m.triangles.push_back({1, 4, 4});
+    EXPECT_EQ(checkMesh(m).repeatedVertex, 1u);
+
+    m = square();
+    m.vertices.push_back({2, 0});
+    m.triangles.push_back({0, 1, 4});  // collinear
+    EXPECT_EQ(checkMesh(m).degenerate, 1u);
+
+    m = square();
+    m.vertices.push_back({0.5, -1});
+    m.vertices.push_back({0.5, 2});
+    m.triangles.push_back({0, 4, 2});  // third triangle on edge 0-2 (non-manifold)
+    m.triangles.push_back({0, 2, 5});
+    EXPECT_GE(checkMesh(m).nonManifoldEdges, 1u);
+
+    m = square();
+    m.attributeCount = 3;
+    m.attributes.assign(11, 0.0);
+    EXPECT_EQ(checkMesh(m).badAttributes, 1u);
+
+    m = square();
+    m.edges.push_back({0, 9, 1});
+    EXPECT_EQ(checkMesh(m).badEdges, 1u);
+    try {
+        validateMesh(m, "x.ele");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("x.ele: invalid mesh: 1 constrained edge"), std::string::npos) << e.what();
+    }
+}
