@@ -1,0 +1,238 @@
+#include "riemesh/core/domain.hpp"
+#include "riemesh/core/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+using namespace riemesh::core;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string sample(const std::string& name) { return std::string(RIEMESH_SOURCE_DIR) + "/samples/" + name; }
+
+/// Appends a closed loop through `pts` to d.
+void addLoop(PolyData& d, const std::vector<Point2>& pts, int marker = 1) {
+    const int base = int(d.vertices.size());
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+        d.vertices.push_back(pts[k]);
+        d.segments.push_back({base + int(k), base + int((k + 1) % pts.size()), marker});
+    }
+}
+
+std::vector<Point2> circle(Point2 c, double r, int n, bool cw = false) {
+    std::vector<Point2> p;
+    for (int k = 0; k < n; ++k) {
+        const double a = (cw ? -1 : 1) * 2 * std::numbers::pi * k / n;
+        p.emplace_back(c.x() + r * std::cos(a), c.y() + r * std::sin(a));
+    }
+    return p;
+}
+
+std::vector<Point2> rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+
+std::string errorOf(const PolyData& d) {
+    try {
+        Domain dom(d);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST(Domain, SquareWithHoleFigures) {
+    const Domain d = readPoly(sample("square_hole.poly"));
+    EXPECT_EQ(d.vertices().size(), 8u);
+    EXPECT_EQ(d.segments().size(), 8u);
+    EXPECT_EQ(d.loops().size(), 2u);
+    EXPECT_EQ(d.holeCount(), 1u);
+    EXPECT_NEAR(d.area(), 96.0, 1e-12);
+    EXPECT_EQ(d.bounds().min, Point2(0, 0));
+    EXPECT_EQ(d.bounds().max, Point2(10, 10));
+    EXPECT_NEAR(d.shortestSegment().second, 2.0, 1e-12);
+    EXPECT_NEAR(d.smallestAngleDeg().second, 90.0, 1e-9);
+    EXPECT_EQ(d.data().firstIndex, 1);
+    EXPECT_EQ(d.data().segments[4].marker, 2);
+    EXPECT_EQ(d.data().vertexMarkers[7], 2);
+}
+
+TEST(Domain, KeyAndWedgeFigures) {
+    const Domain key = readPoly(sample("key.poly"));
+    EXPECT_EQ(key.holeCount(), 2u);
+    EXPECT_NEAR(key.area(), 58.0, 1e-12);
+    EXPECT_NEAR(key.smallestAngleDeg().second, 90.0, 1e-9);
+    // Re-entrant corner (4, 4) is vertex 3: 270 degrees inside the domain.
+    double reentrant = 0;
+    for (std::size_t l = 0; l < key.loops().size(); ++l)
+        for (std::size_t k = 0; k < key.loops()[l].vertices.size(); ++k)
+            if (key.loops()[l].vertices[k] == 3) reentrant = key.interiorAngleDeg(l, k);
+    EXPECT_NEAR(reentrant, 270.0, 1e-9);
+
+    const Domain wedge = readPoly(sample("sharp_wedge.poly"));
+    EXPECT_NEAR(wedge.smallestAngleDeg().second, 10.0, 1e-9);
+    EXPECT_EQ(wedge.smallestAngleDeg().first, 0);
+    EXPECT_NEAR(wedge.area(), 0.5 * 10 * 1.7632698070846498, 1e-12);
+}
+
+TEST(Domain, LoopsAreOrientedWithTheDomainOnTheLeft) {
+    PolyData p;
+    addLoop(p, circle({0, 0}, 10, 40, /*cw=*/true));
+    addLoop(p, circle({0, 0}, 5, 30, /*cw=*/false));  // hole given counter-clockwise
+    addLoop(p, circle({0, 0}, 2, 20, true));           // island inside the hole
+    p.holes.push_back({3.5, 0});
+    const Domain d(p);
+    ASSERT_EQ(d.loops().size(), 3u);
+    EXPECT_EQ(d.loops()[0].depth, 0);
+    EXPECT_EQ(d.loops()[1].depth, 1);
+    EXPECT_EQ(d.loops()[2].depth, 2);
+    EXPECT_EQ(d.holeCount(), 1u);
+    EXPECT_TRUE(d.contains({7, 0}));
+    EXPECT_FALSE(d.contains({3.5, 0}));
+    EXPECT_TRUE(d.contains({0.3, 0.2}));
+    EXPECT_FALSE(d.contains({11, 0}));
+    EXPECT_NEAR(d.area(), d.loops()[0].area - d.loops()[1].area + d.loops()[2].area, 1e-9);
+    for (std::size_t l = 0; l < 3; ++l)
+        for (std::size_t k = 0; k < d.loops()[l].vertices.size(); ++k)
+            EXPECT_LT(d.interiorAngleDeg(l, k), 180.0 + 1e-9 + (d.loops()[l].hole ? 180 : 0));
+    // A regular polygon's interior angle, seen from inside the domain.
+    EXPECT_NEAR(d.interiorAngleDeg(0, 0), 180.0 - 360.0 / 40, 1e-9);
+    EXPECT_NEAR(d.interiorAngleDeg(1, 0), 180.0 + 360.0 / 30, 1e-9);
+}
+
+TEST(Domain, ContainsAndRasterizeAgree) {
+    const Domain d = readPoly(sample("key.poly"));
+    GridGeometry g;
+    g.origin = {-0.95, -0.95};
+    g.spacing = 0.1;
+    g.width = g.height = 120;
+    const Grid2<std::uint8_t> mask = d.rasterize(g);
+    std::size_t inside = 0, disagree = 0;
+    for (int i = 0; i < g.height; ++i)
+        for (int j = 0; j < g.width; ++j) {
+            inside += mask(i, j);
+            disagree += (mask(i, j) != 0) != d.contains(g.position(i, j));
+        }
+    EXPECT_EQ(disagree, 0u);
+    EXPECT_NEAR(double(inside) * g.spacing * g.spacing, d.area(), 0.02 * d.area());
+    EXPECT_EQ(mask(int(std::lround((2.0 - g.origin.y()) / 0.1)), int(std::lround((2.0 - g.origin.x()) / 0.1))), 0);  // hole
+    EXPECT_EQ(mask(int(std::lround((0.5 - g.origin.y()) / 0.1)), int(std::lround((0.5 - g.origin.x()) / 0.1))), 1);
+    EXPECT_EQ(mask(int(std::lround((8.0 - g.origin.y()) / 0.1)), int(std::lround((8.0 - g.origin.x()) / 0.1))), 0);  // outside the L
+}
+
+TEST(Domain, RasterizedAreaConvergesOnACircle) {
+    PolyData p;
+    addLoop(p, circle({0, 0}, 1, 2000));
+    addLoop(p, circle({0.3, 0}, 0.25, 500, true));
+    p.holes.push_back({0.3, 0});
+    const Domain d(p);
+    GridGeometry g;
+    g.origin = {-1.2, -1.2};
+    g.spacing = 0.002;
+    g.width = g.height = 1201;
+    std::size_t inside = 0;
+    const Grid2<std::uint8_t> mask = d.rasterize(g);
+    for (std::uint8_t v : mask.data()) inside += v;
+    const double exact = std::numbers::pi * (1 - 0.0625);
+    EXPECT_NEAR(d.area(), exact, 1e-4);
+    EXPECT_NEAR(double(inside) * g.spacing * g.spacing, exact, 2e-3);
+}
+
+TEST(Domain, PolyRoundTrip) {
+    const Domain d = readPoly(sample("key.poly"));
+    PolyData data = d.data();
+    data.regions.push_back({{0.5, 0.5}, 3.0, 0.25});
+    std::stringstream s;
+    writePoly(s, data);
+    const PolyData back = parsePoly(s, "roundtrip.poly");
+    EXPECT_EQ(back.vertices, data.vertices);
+    EXPECT_EQ(back.segments, data.segments);
+    EXPECT_EQ(back.holes, data.holes);
+    EXPECT_EQ(back.regions, data.regions);
+    EXPECT_EQ(back.vertexMarkers, data.vertexMarkers);
+    EXPECT_EQ(back.firstIndex, 0);
+    EXPECT_NO_THROW(Domain{back});
+
+    const fs::path tmp = fs::temp_directory_path() / "riemesh_domain_test.poly";
+    writePoly(tmp.string(), Domain(data));
+    const Domain again = readPoly(tmp.string());
+    EXPECT_EQ(again.data().vertices, data.vertices);
+    EXPECT_NEAR(again.area(), 58.0, 1e-12);
+    fs::remove(tmp);
+}
+
+TEST(Domain, VerticesFromANodeFile) {
+    const fs::path dir = fs::temp_directory_path() / "riemesh_node_test";
+    fs::create_directories(dir);
+    std::ofstream(dir / "sq.poly") << "# vertices in sq.node\n0 2 0 0\n4 0\n1 1 2\n2 2 3\n3 3 4\n4 4 1\n0\n";
+    std::ofstream(dir / "sq.node") << "4 2 0 0\n1 0 0\n2 2 0\n3 2 2\n4 0 2\n";
+    const Domain d = readPoly((dir / "sq.poly").string());
+    EXPECT_NEAR(d.area(), 4.0, 1e-12);
+    std::ofstream(dir / "sq.node") << "4 2 0 0\n1 0 0\n2 2 0\n3 2 2\n4 0 2 9\n";
+    try {
+        readPoly((dir / "sq.poly").string());
+        ADD_FAILURE();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("sq.node:5:"), std::string::npos) << e.what();
+    }
+    fs::remove_all(dir);
+    std::istringstream in("0 2 0 0\n4 0\n");
+    EXPECT_THROW(parsePoly(in, "mem.poly"), InputError);
+}
+
+TEST(Domain, ValidationMessagesNameTheRecord) {
+    std::istringstream in("4 2 0 0\n0 0 0\n1 1 0\n2 1 1\n3 0 1\n"
+                          "4 0\n0 0 1\n1 1 2\n2 2 3\n3 3 0\n"
+                          "1\n0 0.5 0.5\n");
+    try {
+        Domain d(parsePoly(in, "shape.poly"));
+        ADD_FAILURE();
+    } catch (const InputError& e) {
+        EXPECT_STREQ(e.what(), "shape.poly:12: hole 0 at (0.5, 0.5) is inside the domain, not in a hole");
+    }
+    PolyData p;
+    addLoop(p, rect(0, 0, 4, 4));
+    addLoop(p, rect(1, 1, 2, 2));
+    p.holes.push_back({1.5, 1.5});
+    EXPECT_EQ(errorOf(p), "");
+    p.segments[1].b = 40;
+    EXPECT_EQ(errorOf(p), "domain: segment 1 uses vertex 40; the domain has 8 vertices");
+    p.segments[1].b = 2;
+    p.vertices[5] = {2.5, 1};  // hole edge now crosses nothing but turns the hole concave: still fine
+    EXPECT_EQ(errorOf(p), "");
+    p.vertices[5] = {4, 1};  // hole vertex on the outer boundary
+    EXPECT_NE(errorOf(p).find("crosses or touches"), std::string::npos) << errorOf(p);
+    p.vertices[5] = {2, 1};
+    p.vertices.push_back({3, 3});
+    EXPECT_EQ(errorOf(p), "domain: vertex 8 is dangling: no segment uses it");
+    p.vertices.pop_back();
+    p.holes[0] = {10, 10};
+    EXPECT_NE(errorOf(p).find("hole 0 at (10, 10) is outside the domain"), std::string::npos);
+    p.holes.clear();
+    p.segments.clear();
+    EXPECT_NE(errorOf(p).find("no segments"), std::string::npos);
+}
+
+TEST(Domain, CrossingCheckScalesTo100kSegments) {
+    PolyData p;
+    addLoop(p, circle({0, 0}, 1, 100000));
+    EXPECT_EQ(errorOf(p), "");
+    // Pull one vertex across the boundary: its two segments now cross their neighbours' chain.
+    p.vertices[50000] = {-0.999, 0.05};
+    const std::string e = errorOf(p);
+    EXPECT_NE(e.find("crosses or touches"), std::string::npos) << e;
+}
+
+TEST(Domain, CollinearSpikeIsAnOverlap) {
+    PolyData p;
+    p.vertices = {{0, 0}, {2, 0}, {1, 0}, {0, 1}};
+    // 0 -> 1 -> 2 goes out and back along the x axis.
+    p.segments = {{0, 1, 0}, {1, 2, 0}, {2, 3, 0}, {3, 0, 0}};
+    EXPECT_NE(errorOf(p).find("overlaps"), std::string::npos) << errorOf(p);
+}

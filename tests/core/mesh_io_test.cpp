@@ -1,0 +1,192 @@
+#include "riemesh/core/error.hpp"
+#include "riemesh/core/mesh_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace riemesh::core;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A 3 x 3 grid of vertices, 8 ccw triangles, 3 colour attributes, markers and boundary edges.
+TriMesh gridMesh(int attrs = 3) {
+    TriMesh m;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) m.vertices.emplace_back(0.5 * j + 0.1, 0.25 * i - 1.0 / 3.0);
+    for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j) {
+            const int a = 3 * i + j;
+            m.triangles.push_back({a, a + 1, a + 4});
+            m.triangles.push_back({a, a + 4, a + 3});
+        }
+    m.attributeCount = attrs;
+    for (int v = 0; v < 9; ++v)
+        for (int k = 0; k < attrs; ++k) m.attributes.push_back((v * 7 + k * 3) % 10 / 10.0);
+    m.vertexMarkers = {1, 1, 1, 1, 0, 1, 1, 1, 1};
+    m.edges = {{0, 1, 3}, {1, 2, 3}, {2, 5, 7}, {5, 8, 7}};
+    return m;
+}
+
+fs::path tmpDir() {
+    const fs::path d = fs::temp_directory_path() / ("riemesh_mesh_io_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+    fs::create_directories(d);
+    return d;
+}
+
+void expectSame(const TriMesh& a, const TriMesh& b, bool markers = true) {
+    EXPECT_EQ(a.vertices, b.vertices);
+    EXPECT_EQ(a.triangles, b.triangles);
+    EXPECT_EQ(a.attributeCount, b.attributeCount);
+    EXPECT_EQ(a.attributes, b.attributes);
+    if (markers) {
+        EXPECT_EQ(a.vertexMarkers, b.vertexMarkers);
+    }
+    ASSERT_EQ(a.edges.size(), b.edges.size());
+    for (std::size_t e = 0; e < a.edges.size(); ++e) {
+        EXPECT_EQ(a.edges[e].a, b.edges[e].a);
+        EXPECT_EQ(a.edges[e].b, b.edges[e].b);
+        EXPECT_EQ(a.edges[e].marker, b.edges[e].marker);
+    }
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::size_t countLines(const std::string& text, const std::string& prefix) {
+    std::size_t n = 0;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) n += line.rfind(prefix, 0) == 0;
+    return n;
+}
+
+}  // namespace
+
+TEST(MeshIo, TriangleRoundTrip) {
+    const fs::path d = tmpDir();
+    const TriMesh m = gridMesh();
+    writeMesh((d / "grid.ele").string(), m);
+    EXPECT_TRUE(fs::exists(d / "grid.node"));
+    EXPECT_TRUE(fs::exists(d / "grid.edge"));
+    expectSame(readMesh((d / "grid.node").string()), m);
+    fs::remove_all(d);
+}
+
+TEST(MeshIo, TriangleOneBasedAndSixNodeInput) {
+    std::istringstream node("# one-based\n4 2 1 0\n1 0 0 5\n2 1 0 6\n3 1 1 7\n4 0 1 8\n");
+    std::istringstream ele("2 6 1\n1 1 2 3 1 2 3 0.5\n2 1 3 4 1 3 4 0.5\n");
+    const TriMesh m = parseTriangleMesh(node, "q.node", ele, "q.ele");
+    ASSERT_EQ(m.triangles.size(), 2u);
+    EXPECT_EQ(m.triangles[1], (std::array<int, 3>{0, 2, 3}));
+    EXPECT_EQ(m.attribute(3, 0), 8.0);
+}
+
+TEST(MeshIo, GmshRoundTrip) {
+    const fs::path d = tmpDir();
+    for (int attrs : {0, 1, 2, 3}) {
+        TriMesh m = gridMesh(attrs);
+        m.vertexMarkers.clear();  // .msh keeps no vertex markers
+        writeMesh((d / "grid.msh").string(), m);
+        expectSame(readMesh((d / "grid.msh").string()), m);
+    }
+    fs::remove_all(d);
+}
+
+TEST(MeshIo, GmshClockwiseInputIsFlipped) {
+    std::istringstream in("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Comments\nanything\n$EndComments\n"
+                          "$Nodes\n1 3 1 3\n2 1 0 3\n1\n2\n3\n0 0 0\n0 1 0\n1 0 0\n$EndNodes\n"
+                          "$Elements\n1 1 1 1\n2 1 2 1\n1 1 2 3\n$EndElements\n");
+    const TriMesh m = parseGmsh(in, "cw.msh");
+    ASSERT_EQ(m.triangles.size(), 1u);
+    EXPECT_GT(m.doubleArea(0), 0);
+}
+
+TEST(MeshIo, VtkStructure) {
+    const fs::path d = tmpDir();
+    writeMesh((d / "grid.vtk").string(), gridMesh());
+    const std::string s = slurp(d / "grid.vtk");
+    EXPECT_EQ(s.rfind("# vtk DataFile Version 3.0\n", 0), 0u);
+    EXPECT_NE(s.find("DATASET UNSTRUCTURED_GRID\nPOINTS 9 double\n"), std::string::npos);
+    EXPECT_NE(s.find("CELLS 8 32\n"), std::string::npos);
+    EXPECT_EQ(countLines(s, "3 "), 8u);
+    EXPECT_NE(s.find("CELL_TYPES 8\n"), std::string::npos);
+    EXPECT_NE(s.find("POINT_DATA 9\nSCALARS attributes double 3\n"), std::string::npos);
+    EXPECT_NE(s.find("SCALARS marker int 1\n"), std::string::npos);
+    fs::remove_all(d);
+}
+
+TEST(MeshIo, ObjStructureAndColours) {
+    std::ostringstream s;
+    writeObj(s, gridMesh());
+    EXPECT_EQ(countLines(s.str(), "v "), 9u);
+    EXPECT_EQ(countLines(s.str(), "f "), 8u);
+    EXPECT_NE(s.str().find("\nv 0.1 -0.3333333333333333 0 0 0.3 0.6\n"), std::string::npos) << s.str();
+    TriMesh bytes = gridMesh();
+    for (double& a : bytes.attributes) a *= 255;
+    std::ostringstream b;
+    writeObj(b, bytes);
+    EXPECT_NE(b.str().find("\nv 0.1 -0.3333333333333333 0 0 0.3 0.6\n"), std::string::npos) << b.str();
+    TriMesh other = gridMesh(2);  // not colours: plain vertices
+    std::ostringstream o;
+    writeObj(o, other);
+    EXPECT_NE(o.str().find("\nv 0.1 -0.3333333333333333 0\n"), std::string::npos);
+}
+
+TEST(MeshIo, SvgThroughWriteMesh) {
+    const fs::path d = tmpDir();
+    writeMesh((d / "grid.svg").string(), gridMesh());
+    const std::string s = slurp(d / "grid.svg");
+    EXPECT_EQ(countLines(s, "<polygon "), 8u);
+    fs::remove_all(d);
+}
+
+TEST(MeshIo, UnknownAndWriteOnlyExtensions) {
+    try {
+        writeMesh("mesh.stl", gridMesh());
+        ADD_FAILURE();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("unknown mesh file extension '.stl'"), std::string::npos);
+        EXPECT_NE(std::string(e.what()).find(".node/.ele"), std::string::npos);
+    }
+    EXPECT_THROW(readMesh("mesh.vtk"), InputError);
+    EXPECT_THROW(readMesh("/nonexistent/mesh.msh"), InputError);
+    EXPECT_EQ(meshFormatOf("A.MSH"), MeshFormat::Gmsh);
+}
+
+TEST(MeshIo, BrokenMeshIsNotWritten) {
+    const fs::path d = tmpDir();
+    TriMesh m = gridMesh();
+    m.triangles.push_back({0, 1, 99});
+    EXPECT_THROW(writeMesh((d / "bad.msh").string(), m), InputError);
+    EXPECT_THROW(writeMesh((d / "bad.node").string(), m), InputError);
+    EXPECT_FALSE(fs::exists(d / "bad.msh"));
+    EXPECT_FALSE(fs::exists(d / "bad.node"));
+    EXPECT_TRUE(fs::is_empty(d));
+    fs::remove_all(d);
+}
+
+TEST(MeshIo, ReaderErrorsAreLocated) {
+    std::istringstream node("3 2 0 0\n0 0 0\n1 1 0\n2 0 1\n");
+    std::istringstream ele("1 3 0\n0 0 1 3\n");
+    try {
+        parseTriangleMesh(node, "m.node", ele, "m.ele");
+        ADD_FAILURE();
+    } catch (const InputError& e) {
+        EXPECT_STREQ(e.what(), "m.ele:2: triangle 0 uses vertex 3; the .node file has 3 vertices (numbered from 0)");
+    }
+    std::istringstream msh("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 1 1 1\n2 1 0 1\n1\n0 0 0.5\n$EndNodes\n");
+    try {
+        parseGmsh(msh, "z.msh");
+        ADD_FAILURE();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("z.msh:8: node has z = 0.5"), std::string::npos) << e.what();
+    }
+}
