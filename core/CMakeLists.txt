@@ -3,6 +3,7 @@ add_library(riemesh_core
   src/tensor.cpp
   src/metric_field.cpp
   src/trimesh.cpp
+  src/mesh_quality.cpp
   src/atomic_file.cpp
   src/text_records.cpp
   src/domain.cpp

@@ -1,1 +1,8 @@
-# (filled in by the module's work)
+# riemesh::imaging: image I/O, pictures for people, image metrics and approximations (OpenCV inside).
+add_library(riemesh_imaging
+  src/field_picture.cpp
+  src/image_io.cpp
+)
+add_library(riemesh::imaging ALIAS riemesh_imaging)
+target_include_directories(riemesh_imaging PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(riemesh_imaging PUBLIC riemesh::core opencv_core PRIVATE opencv_imgproc opencv_imgcodecs riemesh::warnings)

@@ -1,1 +1,5 @@
-# (filled in by the module's work)
+add_subdirectory(cli)
+if(RIEMESH_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,22 @@
+#pragma once
+/// \file image_io.hpp
+/// Reading images and writing pictures, with the error conventions of riemesh:
+/// a missing, unreadable or undecodable file is an InputError naming it, and pictures are
+/// written atomically (a failed write leaves no partial file).
+
+#include <opencv2/core.hpp>
+
+#include <string>
+
+namespace riemesh::imaging {
+
+/// Reads an image in any format OpenCV decodes, unchanged in depth and channel count
+/// (8- or 16-bit; 1, 3 or 4 channels, BGR order). Throws core::InputError when the file is
+/// missing, unreadable, not decodable, or empty.
+cv::Mat readImage(const std::string& path);
+
+/// Encodes `image` in the format named by the extension of `path` (.png, .jpg, ...) and
+/// writes it atomically. Throws core::InputError when the format is unknown or the write fails.
+void writeImage(const std::string& path, const cv::Mat& image);
+
+}  // namespace riemesh::imaging

@@ -1,0 +1,22 @@
+#pragma once
+/// \file run_cli.hpp
+/// Test helper: runs the `riemesh` binary with arguments and captures exit status and output.
+
+#include <string>
+
+namespace riemesh::test {
+
+struct CliRun {
+    int status = -1;      ///< exit status
+    std::string out;      ///< standard output
+    std::string err;      ///< standard error
+};
+
+/// Runs `riemesh <args>` through the shell (args are passed as written) in directory `cwd`
+/// (empty: the current directory).
+CliRun runCli(const std::string& args, const std::string& cwd = "");
+
+/// A fresh empty scratch directory under the system temp dir, unique per call.
+std::string scratchDir(const std::string& tag);
+
+}  // namespace riemesh::test

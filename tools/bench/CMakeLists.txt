@@ -1,0 +1,1 @@
+# Google Benchmark programs (Release builds): one file per module.

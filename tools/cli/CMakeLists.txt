@@ -1,0 +1,8 @@
+# The `riemesh` command line. One file per subcommand (cmd_*.cpp), registered in main.cpp.
+add_executable(riemesh
+  main.cpp
+  stage.cpp
+  suggest.cpp
+  metric_spec.cpp
+)
+target_link_libraries(riemesh PRIVATE riemesh::core CLI11::CLI11 nlohmann_json::nlohmann_json riemesh::warnings)

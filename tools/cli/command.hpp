@@ -1,0 +1,52 @@
+#pragma once
+/// \file command.hpp
+/// The frame shared by every `riemesh` subcommand: a context (verbosity, stage timing)
+/// and one registration function per subcommand.
+///
+/// A subcommand registers itself on the top-level CLI11 app, declares its options, and
+/// does its work in the CLI11 callback. It reports bad input by throwing
+/// riemesh::core::InputError (exit status 1) and usage errors by throwing CLI::ValidationError
+/// or UsageError below (exit status 2). Outputs are written through core's atomic writers so a
+/// failed run leaves no partial file.
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <exception>
+#include <stdexcept>
+#include <string>
+
+namespace riemesh::cli {
+
+/// A usage mistake found after parsing (inconsistent options); exit status 2.
+class UsageError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// Shared state of one `riemesh` invocation.
+struct Context {
+    bool verbose = false;  ///< -v: print each stage with its time on stderr
+};
+
+/// Times one stage of a command; with -v prints "riemesh: <name>: <seconds> s" on stderr
+/// when it ends (nothing when it ends by an exception).
+class Stage {
+public:
+    Stage(const Context& ctx, std::string name);
+    ~Stage();
+    Stage(const Stage&) = delete;
+    Stage& operator=(const Stage&) = delete;
+    /// Seconds since the stage began.
+    double seconds() const;
+
+private:
+    const Context& ctx_;
+    std::string name_;
+    std::chrono::steady_clock::time_point start_;
+    int uncaught_;
+};
+
+// One registration function per subcommand (implemented in cmd_<name>.cpp):
+
+}  // namespace riemesh::cli

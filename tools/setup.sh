@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Shared set-up for demo.sh and test.sh: installs the Debian packages riemesh needs (only the
+# missing ones, non-interactively, as root or through sudo), then configures and builds.
+# Usage: source tools/setup.sh; riemesh_setup BUILD_DIR BUILD_TYPE [extra cmake args...]
+set -euo pipefail
+
+RIEMESH_PACKAGES=(
+  cmake make g++ ccache
+  libeigen3-dev libboost-dev libcgal-dev libgmp-dev libmpfr-dev
+  libopencv-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+riemesh_install_packages() {
+  local missing=()
+  for p in "${RIEMESH_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "riemesh: installing Debian packages: ${missing[*]}"
+  local sudo=()
+  [ "$(id -u)" -eq 0 ] || sudo=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo[@]}" apt-get update -qq
+  "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+riemesh_build() {
+  local dir=$1 type=$2
+  shift 2
+  local root
+  root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+  cmake -S "$root" -B "$root/$dir" -DCMAKE_BUILD_TYPE="$type" "$@" >/dev/null
+  cmake --build "$root/$dir" -j"$(nproc)"
+}
