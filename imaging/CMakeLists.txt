@@ -2,6 +2,14 @@
 add_library(riemesh_imaging
   src/field_picture.cpp
   src/image_io.cpp
+  src/image_values.cpp
+  src/image_quality.cpp
+  src/image_metric.cpp
+  src/metric_picture.cpp
+  src/pixel_map.cpp
+  src/approximation.cpp
+  src/render.cpp
+  src/grid_mesh.cpp
 )
 add_library(riemesh::imaging ALIAS riemesh_imaging)
 target_include_directories(riemesh_imaging PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,0 +1,275 @@
+#include "riemesh/imaging/image_metric.hpp"
+
+#include "riemesh/core/error.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace riemesh::imaging {
+
+ImageMetricKind imageMetricKindFromName(const std::string& name) {
+    if (name == "euclidean") return ImageMetricKind::Euclidean;
+    if (name == "gradient") return ImageMetricKind::Gradient;
+    if (name == "structure") return ImageMetricKind::Structure;
+    if (name == "hessian") return ImageMetricKind::Hessian;
+    if (name == "curvature") return ImageMetricKind::Curvature;
+    throw core::InputError("metric kind '" + name + "': expected euclidean, gradient, structure, hessian or curvature");
+}
+
+std::string imageMetricKindName(ImageMetricKind kind) {
+    switch (kind) {
+        case ImageMetricKind::Euclidean: return "euclidean";
+        case ImageMetricKind::Gradient: return "gradient";
+        case ImageMetricKind::Structure: return "structure";
+        case ImageMetricKind::Hessian: return "hessian";
+        case ImageMetricKind::Curvature: return "curvature";
+    }
+    return "?";
+}
+
+namespace {
+
+using core::Tensor2;
+
+void requireNonNegative(double v, const char* name) {
+    if (!(v >= 0) || !std::isfinite(v))
+        throw core::InputError(std::string("image metric: ") + name + " must be finite and >= 0, got " + std::to_string(v));
+}
+void requirePositive(double v, const char* name) {
+    if (!(v > 0) || !std::isfinite(v))
+        throw core::InputError(std::string("image metric: ") + name + " must be finite and > 0, got " + std::to_string(v));
+}
+
+cv::Mat smoothed(const cv::Mat& m, double sigma) {
+    if (sigma <= 0) return m.clone();
+    cv::Mat out;
+    cv::GaussianBlur(m, out, cv::Size(0, 0), sigma, sigma, cv::BORDER_REFLECT);
+    return out;
+}
+
+/// d^(dx,dy) of a CV_64F image with 3x3 Sobel kernels scaled to unit-spacing derivatives.
+cv::Mat derivative(const cv::Mat& m, int dx, int dy) {
+    cv::Mat out;
+    const double scale = (dx + dy == 1) ? 1.0 / 8.0 : 1.0 / 4.0;
+    cv::Sobel(m, out, CV_64F, dx, dy, 3, scale, 0, cv::BORDER_REFLECT);
+    return out;
+}
+
+std::vector<cv::Mat> channels64(const ImageValues& image) {
+    std::vector<cv::Mat> out;
+    for (int k = 0; k < image.channels; ++k) {
+        cv::Mat c;
+        channelOf(image, k).convertTo(c, CV_64F);
+        out.push_back(c);
+    }
+    return out;
+}
+
+core::GridGeometry pixelGrid(const ImageValues& image) {
+    core::GridGeometry g;
+    g.width = image.width;
+    g.height = image.height;
+    return g;
+}
+
+/// Isotropic metric w^2 Id from a CV_64F cost image.
+core::MetricField fromCost(const ImageValues& image, const cv::Mat& cost) {
+    core::Grid2<Tensor2> t(pixelGrid(image));
+    for (int r = 0; r < image.height; ++r)
+        for (int c = 0; c < image.width; ++c) t(r, c) = Tensor2::isotropic(cost.at<double>(r, c));
+    return core::MetricField(std::move(t));
+}
+
+core::MetricField gradientMetric(const ImageValues& image, const GradientMetricOptions& o) {
+    requireNonNegative(o.sigmaPx, "gradient sigmaPx");
+    requirePositive(o.epsilon, "gradient epsilon");
+    cv::Mat g2 = cv::Mat::zeros(image.height, image.width, CV_64F);
+    for (const cv::Mat& ch : channels64(image)) {
+        const cv::Mat s = smoothed(ch, o.sigmaPx);
+        const cv::Mat gx = derivative(s, 1, 0), gy = derivative(s, 0, 1);
+        g2 += gx.mul(gx) + gy.mul(gy);
+    }
+    cv::Mat cost;
+    cv::sqrt(g2, cost);
+    cost += o.epsilon;
+    return fromCost(image, cost);
+}
+
+core::MetricField structureMetric(const ImageValues& image, const StructureMetricOptions& o) {
+    requireNonNegative(o.sigmaPx, "structure sigmaPx");
+    requireNonNegative(o.rhoPx, "structure rhoPx");
+    requirePositive(o.epsilon, "structure epsilon");
+    if (!(o.alpha >= 0 && o.alpha <= 1)) throw core::InputError("image metric: structure alpha must be in [0, 1]");
+    cv::Mat txx = cv::Mat::zeros(image.height, image.width, CV_64F), txy = txx.clone(), tyy = txx.clone();
+    for (const cv::Mat& ch : channels64(image)) {
+        const cv::Mat s = smoothed(ch, o.sigmaPx);
+        const cv::Mat gx = derivative(s, 1, 0), gy = derivative(s, 0, 1);
+        txx += gx.mul(gx);
+        txy += gx.mul(gy);
+        tyy += gy.mul(gy);
+    }
+    txx = smoothed(txx, o.rhoPx), txy = smoothed(txy, o.rhoPx), tyy = smoothed(tyy, o.rhoPx);
+    const double e2 = o.epsilon * o.epsilon;
+    core::Grid2<Tensor2> t(pixelGrid(image));
+    for (int r = 0; r < image.height; ++r)
+        for (int c = 0; c < image.width; ++c) {
+            const core::TensorEigen e = Tensor2(txx.at<double>(r, c), txy.at<double>(r, c), tyy.at<double>(r, c)).eigen();
+            const double t1 = std::max(e.l2, 0.0), t2 = std::max(e.l1, 0.0);  // t1 >= t2; e.e2 = gradient direction
+            const double d2 = e2 + t1 + t2;
+            const double ratio = std::pow((e2 + t1) / (e2 + t2), 0.5 * o.alpha);
+            // cheap along the edge (T's eigenvector of t2 = e.e1), expensive across it
+            t(r, c) = Tensor2::fromEigen(d2 / ratio, d2 * ratio, e.angleRad);
+        }
+    return core::MetricField(std::move(t));
+}
+
+/// Per-pixel abs(H) summed over channels, entries smoothed by rho.
+void absHessian(const ImageValues& image, double sigma, double rho, cv::Mat& hxx, cv::Mat& hxy, cv::Mat& hyy) {
+    hxx = cv::Mat::zeros(image.height, image.width, CV_64F), hxy = hxx.clone(), hyy = hxx.clone();
+    for (const cv::Mat& ch : channels64(image)) {
+        const cv::Mat s = smoothed(ch, sigma);
+        const cv::Mat dxx = derivative(s, 2, 0), dxy = derivative(s, 1, 1), dyy = derivative(s, 0, 2);
+        for (int r = 0; r < image.height; ++r)
+            for (int c = 0; c < image.width; ++c) {
+                const core::TensorEigen e = Tensor2(dxx.at<double>(r, c), dxy.at<double>(r, c), dyy.at<double>(r, c)).eigen();
+                const Tensor2 a = Tensor2::fromEigen(std::abs(e.l1), std::abs(e.l2), e.angleRad);
+                hxx.at<double>(r, c) += a.m11, hxy.at<double>(r, c) += a.m12, hyy.at<double>(r, c) += a.m22;
+            }
+    }
+    hxx = smoothed(hxx, rho), hxy = smoothed(hxy, rho), hyy = smoothed(hyy, rho);
+}
+
+core::MetricField hessianMetric(const ImageValues& image, const HessianMetricOptions& o) {
+    requireNonNegative(o.sigmaPx, "hessian sigmaPx");
+    requireNonNegative(o.rhoPx, "hessian rhoPx");
+    requirePositive(o.floor, "hessian floor");
+    if (!(o.lpExponent >= 1) || !std::isfinite(o.lpExponent))
+        throw core::InputError("image metric: hessian lpExponent must be >= 1");
+    cv::Mat hxx, hxy, hyy;
+    absHessian(image, o.sigmaPx, o.rhoPx, hxx, hxy, hyy);
+    const double power = -1.0 / (2.0 * o.lpExponent + 2.0);
+    core::Grid2<Tensor2> t(pixelGrid(image));
+    for (int r = 0; r < image.height; ++r)
+        for (int c = 0; c < image.width; ++c) {
+            const core::TensorEigen e = Tensor2(hxx.at<double>(r, c), hxy.at<double>(r, c), hyy.at<double>(r, c)).eigen();
+            const double a = std::max(e.l1, o.floor), b = std::max(e.l2, o.floor);  // a: smaller abs(mu), e.e1
+            const double f = std::pow(a * b, power);
+            t(r, c) = Tensor2::fromEigen(f * a, f * b, e.angleRad);
+        }
+    return core::MetricField(std::move(t));
+}
+
+core::MetricField curvatureMetric(const ImageValues& image, const CurvatureMetricOptions& o) {
+    requireNonNegative(o.sigmaPx, "curvature sigmaPx");
+    requirePositive(o.epsilon, "curvature epsilon");
+    requirePositive(o.heightScale, "curvature heightScale");
+    cv::Mat luma;
+    lumaOf(image).convertTo(luma, CV_64F);
+    const cv::Mat s = smoothed(luma, o.sigmaPx);
+    core::Grid2<Tensor2> t(pixelGrid(image));
+    if (o.firstFundamentalForm) {
+        const cv::Mat gx = derivative(s, 1, 0) * o.heightScale, gy = derivative(s, 0, 1) * o.heightScale;
+        for (int r = 0; r < image.height; ++r)
+            for (int c = 0; c < image.width; ++c) {
+                const double fx = gx.at<double>(r, c), fy = gy.at<double>(r, c);
+                t(r, c) = Tensor2(1 + fx * fx, fx * fy, 1 + fy * fy);
+            }
+        return core::MetricField(std::move(t));
+    }
+    const cv::Mat dxx = derivative(s, 2, 0), dxy = derivative(s, 1, 1), dyy = derivative(s, 0, 2);
+    cv::Mat cost(image.height, image.width, CV_64F);
+    for (int r = 0; r < image.height; ++r)
+        for (int c = 0; c < image.width; ++c) {
+            const core::TensorEigen e = Tensor2(dxx.at<double>(r, c), dxy.at<double>(r, c), dyy.at<double>(r, c)).eigen();
+            cost.at<double>(r, c) = o.epsilon + std::abs(e.l1) + std::abs(e.l2);
+        }
+    return fromCost(image, cost);
+}
+
+/// Eigenvalues and angle of every node of the raw metric.
+struct RawEigen {
+    std::vector<double> l1, l2, angle;
+};
+
+/// Applies scale s and the bounds to one node's eigenvalues.
+inline void bounded(double s, double l1, double l2, double lmin, double lmax, double aniso2, double& a, double& b) {
+    b = std::clamp(s * l2, lmin, lmax);
+    a = std::clamp(s * l1, lmin, lmax);
+    a = std::max(a, b / aniso2);
+}
+
+double predicted(const RawEigen& e, double s, double lmin, double lmax, double aniso2, double c) {
+    double sum = 0;
+    for (std::size_t i = 0; i < e.l1.size(); ++i) {
+        double a, b;
+        bounded(s, e.l1[i], e.l2[i], lmin, lmax, aniso2, a, b);
+        sum += std::sqrt(a * b);
+    }
+    return c * sum;
+}
+
+}  // namespace
+
+ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetOptions& o) {
+    requireNonNegative(o.vertices, "budget vertices");
+    requirePositive(o.unitMeshConstant, "budget unitMeshConstant");
+    requirePositive(o.minSizePx, "budget minSizePx");
+    requirePositive(o.maxSizePx, "budget maxSizePx");
+    if (!(o.maxSizePx >= o.minSizePx)) throw core::InputError("image metric: maxSizePx must be >= minSizePx");
+    if (!(o.maxAnisotropy >= 1)) throw core::InputError("image metric: maxAnisotropy must be >= 1");
+    const double lmin = 1.0 / (o.maxSizePx * o.maxSizePx), lmax = 1.0 / (o.minSizePx * o.minSizePx);
+    const double aniso2 = o.maxAnisotropy * o.maxAnisotropy;
+    RawEigen e;
+    const std::size_t n = raw.tensors().size();
+    e.l1.resize(n), e.l2.resize(n), e.angle.resize(n);
+    double rawSum = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const core::TensorEigen d = raw.node(i).eigen();
+        e.l1[i] = std::max(d.l1, 1e-300), e.l2[i] = std::max(d.l2, 1e-300), e.angle[i] = d.angleRad;
+        rawSum += std::sqrt(e.l1[i] * e.l2[i]);
+    }
+    double s = 1;
+    if (o.vertices > 0 && rawSum > 0) {
+        const double s0 = o.vertices / (o.unitMeshConstant * rawSum);
+        double lo = std::log(s0) - 30, hi = std::log(s0) + 30;
+        for (int it = 0; it < 50; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (predicted(e, std::exp(mid), lmin, lmax, aniso2, o.unitMeshConstant) < o.vertices ? lo : hi) = mid;
+        }
+        s = std::exp(0.5 * (lo + hi));
+    }
+    ImageMetricResult r;
+    r.scale = s;
+    double anisoSum = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        double a, b;
+        bounded(s, e.l1[i], e.l2[i], lmin, lmax, aniso2, a, b);
+        raw.tensors()[i] = core::Tensor2::fromEigen(a, b, e.angle[i]);
+        anisoSum += std::sqrt(b / a);
+    }
+    r.predictedVertices = predicted(e, s, lmin, lmax, aniso2, o.unitMeshConstant);
+    r.meanAnisotropy = n ? anisoSum / double(n) : 1.0;
+    r.metric = std::move(raw);
+    return r;
+}
+
+ImageMetricResult imageMetric(const ImageValues& image, const ImageMetricOptions& options) {
+    if (image.width < 1 || image.height < 1 || image.channels < 1)
+        throw core::InputError("image metric: the image is empty");
+    core::MetricField raw;
+    switch (options.kind) {
+        case ImageMetricKind::Euclidean: raw = core::MetricField::euclidean(pixelGrid(image)); break;
+        case ImageMetricKind::Gradient: raw = gradientMetric(image, options.gradient); break;
+        case ImageMetricKind::Structure: raw = structureMetric(image, options.structure); break;
+        case ImageMetricKind::Hessian: raw = hessianMetric(image, options.hessian); break;
+        case ImageMetricKind::Curvature: raw = curvatureMetric(image, options.curvature); break;
+    }
+    ImageMetricResult r = scaleMetricToBudget(std::move(raw), options.budget);
+    r.metric.validate("image metric (" + imageMetricKindName(options.kind) + ")");
+    return r;
+}
+
+}  // namespace riemesh::imaging

@@ -1,0 +1,64 @@
+#include "riemesh/imaging/render.hpp"
+
+#include "riemesh/core/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace riemesh::imaging {
+
+ImageValues renderPiecewiseLinear(const core::TriMesh& mesh, const PixelMap& map, const std::vector<double>& values,
+                                  int channels, float background) {
+    if (channels < 1 || values.size() != mesh.vertices.size() * std::size_t(channels))
+        throw core::InputError("renderPiecewiseLinear: " + std::to_string(values.size()) + " values for " +
+                               std::to_string(mesh.vertices.size()) + " vertices and " + std::to_string(channels) +
+                               " channels");
+    ImageValues out;
+    out.width = map.width;
+    out.height = map.height;
+    out.channels = channels;
+    out.data.assign(out.pixelCount() * std::size_t(channels), background);
+    const std::size_t ch = std::size_t(channels);
+    for (std::size_t p = 0; p < map.triangle.size(); ++p) {
+        const std::int32_t t = map.triangle[p];
+        if (t < 0) continue;
+        const auto& tri = mesh.triangles[std::size_t(t)];
+        const auto& w = map.weights[p];
+        for (std::size_t k = 0; k < ch; ++k)
+            out.data[p * ch + k] = float(w[0] * values[std::size_t(tri[0]) * ch + k] +
+                                         w[1] * values[std::size_t(tri[1]) * ch + k] +
+                                         w[2] * values[std::size_t(tri[2]) * ch + k]);
+    }
+    return out;
+}
+
+cv::Mat renderMesh(const core::TriMesh& mesh, int width, int height) {
+    if (mesh.attributeCount != 1 && mesh.attributeCount != 3)
+        throw core::InputError("renderMesh: the mesh needs 1 or 3 attributes per vertex (grey or BGR), it has " +
+                               std::to_string(mesh.attributeCount));
+    const PixelMap map = rasterizeMesh(mesh, width, height);
+    return toMat8(renderPiecewiseLinear(mesh, map, mesh.attributes, mesh.attributeCount));
+}
+
+std::vector<std::string> flatTriangleColours(const core::TriMesh& mesh, const std::vector<double>& values,
+                                             int channels) {
+    if (channels != 1 && channels != 3) throw core::InputError("flatTriangleColours: 1 or 3 channels expected");
+    std::vector<std::string> out;
+    out.reserve(mesh.triangles.size());
+    const std::size_t ch = std::size_t(channels);
+    auto byte = [](double x) { return int(std::clamp(std::round(x), 0.0, 255.0)); };
+    for (const auto& tri : mesh.triangles) {
+        double mean[3] = {0, 0, 0};
+        for (std::size_t k = 0; k < ch; ++k)
+            mean[k] = (values[std::size_t(tri[0]) * ch + k] + values[std::size_t(tri[1]) * ch + k] +
+                       values[std::size_t(tri[2]) * ch + k]) / 3.0;
+        const int b = byte(mean[0]), g = byte(channels == 3 ? mean[1] : mean[0]), r = byte(channels == 3 ? mean[2] : mean[0]);
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "#%02x%02x%02x", r, g, b);
+        out.emplace_back(buf);
+    }
+    return out;
+}
+
+}  // namespace riemesh::imaging
