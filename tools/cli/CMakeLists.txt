@@ -4,5 +4,7 @@ add_executable(riemesh
   stage.cpp
   suggest.cpp
   metric_spec.cpp
+  cmd_check.cpp
+  cmd_convert.cpp
 )
 target_link_libraries(riemesh PRIVATE riemesh::core CLI11::CLI11 nlohmann_json::nlohmann_json riemesh::warnings)

@@ -48,5 +48,7 @@ private:
 };
 
 // One registration function per subcommand (implemented in cmd_<name>.cpp):
+void registerCheck(CLI::App& app, const Context& ctx);
+void registerConvert(CLI::App& app, const Context& ctx);
 
 }  // namespace riemesh::cli

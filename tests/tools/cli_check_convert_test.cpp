@@ -1,0 +1,79 @@
+// `riemesh check` and `riemesh convert`.
+#include "run_cli.hpp"
+
+#include "riemesh/core/mesh_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using riemesh::test::runCli;
+using riemesh::test::scratchDir;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kSamples = std::string(RIEMESH_SOURCE_DIR) + "/samples/";
+const std::string kMalformed = std::string(RIEMESH_TEST_DATA) + "/malformed/";
+}  // namespace
+
+TEST(CliCheck, SummaryAndDrawing) {
+    const std::string dir = scratchDir("check");
+    const auto r = runCli("check " + kSamples + "key.poly --svg " + dir + "/key.svg");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("vertices:             13"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("(1 outer, 2 holes)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("area:                 58\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("bounding box:         [0, 10] x [0, 10]"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("smallest input angle: 90 deg"), std::string::npos) << r.out;
+    EXPECT_TRUE(fs::file_size(dir + "/key.svg") > 500);
+    const auto w = runCli("check " + kSamples + "sharp_wedge.poly");
+    EXPECT_NE(w.out.find("smallest input angle: 10 deg (at vertex 0)"), std::string::npos) << w.out;
+}
+
+TEST(CliCheck, BadDomainIsOneLocatedLineAndNoDrawing) {
+    const std::string dir = scratchDir("check_bad");
+    const auto r = runCli("check " + kMalformed + "missing_vertex.poly --svg " + dir + "/out.svg");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("missing_vertex.poly:9: segment 2 uses vertex 40; the file has 4 vertices"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+    EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(CliConvert, BetweenFormats) {
+    const std::string dir = scratchDir("convert");
+    std::ofstream(dir + "/sq.node") << "4 2 1 0\n0 0 0 0.5\n1 1 0 0.5\n2 1 1 1\n3 0 1 0\n";
+    std::ofstream(dir + "/sq.ele") << "2 3 0\n0 0 1 2\n1 0 2 3\n";
+    auto r = runCli("convert " + dir + "/sq.ele " + dir + "/sq.msh");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("4 vertices, 2 triangles, 1 attributes"), std::string::npos) << r.out;
+    r = runCli("convert " + dir + "/sq.msh " + dir + "/back.node");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto a = riemesh::core::readMesh(dir + "/sq.node");
+    const auto b = riemesh::core::readMesh(dir + "/back.ele");
+    EXPECT_EQ(a.vertices, b.vertices);
+    EXPECT_EQ(a.triangles, b.triangles);
+    EXPECT_EQ(a.attributes, b.attributes);
+    for (const char* ext : {"vtk", "obj", "svg"}) {
+        r = runCli("convert " + dir + "/sq.msh " + dir + "/out." + ext);
+        EXPECT_EQ(r.status, 0) << r.err;
+        EXPECT_TRUE(fs::exists(dir + "/out." + ext));
+    }
+}
+
+TEST(CliConvert, Errors) {
+    const std::string dir = scratchDir("convert_bad");
+    auto r = runCli("convert " + kMalformed + "clockwise.ele " + dir + "/x.msh");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("invalid mesh"), std::string::npos) << r.err;
+    r = runCli("convert " + kMalformed + "clockwise.ele " + dir + "/x.stl");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("unknown mesh file extension '.stl'"), std::string::npos) << r.err;
+    r = runCli("convert " + dir + "/missing.msh " + dir + "/x.vtk");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("cannot open"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_empty(dir));
+    r = runCli("convert onlyone.msh");
+    EXPECT_EQ(r.status, 2);
+}
