@@ -1,1 +1,5 @@
-# (filled in by the module's work)
+riemesh_test(fastmarch_stencil_test stencil_test.cpp LIBS riemesh::fastmarch)
+riemesh_test(fastmarch_hopf_lax_test hopf_lax_test.cpp LIBS riemesh::fastmarch)
+riemesh_test(fastmarch_fast_marching_test fast_marching_test.cpp LIBS riemesh::fastmarch)
+riemesh_test(fastmarch_accuracy_test fast_marching_accuracy_test.cpp LIBS riemesh::fastmarch)
+riemesh_test(fastmarch_geodesic_path_test geodesic_path_test.cpp LIBS riemesh::fastmarch)
