@@ -48,8 +48,10 @@ Domain::Domain(PolyData data) : d_(std::move(data)) {
     }
     buildBands();
     buildLoops();
+    std::vector<char> state(loops_.size(), 0);
+    std::vector<int> touched;
     for (std::size_t h = 0; h < d_.holes.size(); ++h) {
-        const int depth = depthAt(d_.holes[h]);
+        const int depth = depthAt(d_.holes[h], -1, state, touched);
         if (depth == 0)
             throw InputError(detail::polyWhere(d_.lines, 'h', h) + ": hole " + std::to_string(long(h) + d_.firstIndex) +
                              " at " + pointText(d_.holes[h]) + " is outside the domain");
@@ -132,9 +134,11 @@ void Domain::buildLoops() {
         loops_.push_back(std::move(loop));
     }
     area_ = 0;
+    std::vector<char> state(loops_.size(), 0);
+    std::vector<int> touched;
     for (std::size_t l = 0; l < loops_.size(); ++l) {
         DomainLoop& loop = loops_[l];
-        loop.depth = depthAt(d_.vertices[std::size_t(loop.vertices[0])], int(l));
+        loop.depth = depthAt(d_.vertices[std::size_t(loop.vertices[0])], int(l), state, touched);
         loop.hole = loop.depth % 2 == 1;
         const double a = signedArea(d_.vertices, loop.vertices);
         loop.area = std::abs(a);
@@ -147,17 +151,28 @@ void Domain::buildLoops() {
 }
 
 int Domain::depthAt(const Point2& p, int exclude) const {
-    // Per-loop parity of the crossings left of p on the horizontal line through p.
+    std::vector<char> state(loops_.size(), 0);
     std::vector<int> touched;
-    std::vector<char> parity(loops_.size(), 0);
+    return depthAt(p, exclude, state, touched);
+}
+
+int Domain::depthAt(const Point2& p, int exclude, std::vector<char>& state, std::vector<int>& touched) const {
+    // Per-loop parity of the crossings left of p on the horizontal line through p.
+    // state[l]: bit 0 = parity, bit 1 = listed in `touched`; both are left cleared.
+    state.resize(loops_.size(), 0);
+    touched.clear();
     forEachCrossing(p.y(), [&](std::uint32_t s, double x) {
         const int l = loopOfSegment_[s];
         if (l == exclude || x > p.x()) return;
-        if (!parity[std::size_t(l)] && std::find(touched.begin(), touched.end(), l) == touched.end()) touched.push_back(l);
-        parity[std::size_t(l)] ^= 1;
+        char& st = state[std::size_t(l)];
+        if (!(st & 2)) touched.push_back(l);
+        st = char((st ^ 1) | 2);
     });
     int depth = 0;
-    for (int l : touched) depth += parity[std::size_t(l)];
+    for (int l : touched) {
+        depth += state[std::size_t(l)] & 1;
+        state[std::size_t(l)] = 0;
+    }
     return depth;
 }
 

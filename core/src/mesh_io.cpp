@@ -201,8 +201,10 @@ void writeMesh(const std::string& path, const TriMesh& mesh, const MeshWriteOpti
         AtomicFile node(withExtension(path, ".node")), ele(withExtension(path, ".ele"));
         writeTriangleNode(node.stream(), mesh);
         writeTriangleEle(ele.stream(), mesh);
+        // NAME.edge is written when there are edges, and also (empty) when one already exists,
+        // so a stale .edge of an earlier mesh cannot be read back with this one.
         std::unique_ptr<AtomicFile> edge;
-        if (!mesh.edges.empty()) {
+        if (!mesh.edges.empty() || fs::exists(withExtension(path, ".edge"))) {
             edge = std::make_unique<AtomicFile>(withExtension(path, ".edge"));
             writeTriangleEdge(edge->stream(), mesh);
         }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -235,4 +236,21 @@ TEST(Domain, CollinearSpikeIsAnOverlap) {
     // 0 -> 1 -> 2 goes out and back along the x axis.
     p.segments = {{0, 1, 0}, {1, 2, 0}, {2, 3, 0}, {3, 0, 0}};
     EXPECT_NE(errorOf(p).find("overlaps"), std::string::npos) << errorOf(p);
+}
+
+TEST(Domain, TenThousandHoles) {
+    PolyData p;
+    addLoop(p, rect(0, 0, 100, 100));
+    for (int i = 0; i < 100; ++i)
+        for (int j = 0; j < 100; ++j) {
+            std::vector<Point2> sq = rect(j + 0.25, i + 0.25, j + 0.75, i + 0.75);
+            std::reverse(sq.begin(), sq.end());
+            addLoop(p, sq, 2);
+            p.holes.push_back({j + 0.5, i + 0.5});
+        }
+    const Domain d(p);
+    EXPECT_EQ(d.holeCount(), 10000u);
+    EXPECT_NEAR(d.area(), 10000 - 10000 * 0.25, 1e-6);
+    EXPECT_FALSE(d.contains({50.5, 50.5}));
+    EXPECT_TRUE(d.contains({50.1, 50.5}));
 }

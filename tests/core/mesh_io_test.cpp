@@ -77,6 +77,10 @@ TEST(MeshIo, TriangleRoundTrip) {
     EXPECT_TRUE(fs::exists(d / "grid.node"));
     EXPECT_TRUE(fs::exists(d / "grid.edge"));
     expectSame(readMesh((d / "grid.node").string()), m);
+    TriMesh noEdges = m;
+    noEdges.edges.clear();
+    writeMesh((d / "grid.node").string(), noEdges);  // the old grid.edge must not come back
+    expectSame(readMesh((d / "grid.ele").string()), noEdges);
     fs::remove_all(d);
 }
 

@@ -110,6 +110,7 @@ public:
 private:
     void buildBands();
     void buildLoops();
+    int depthAt(const Point2& p, int exclude, std::vector<char>& state, std::vector<int>& touched) const;
     template <class F>
     void forEachCrossing(double y, F&& f) const;
 
