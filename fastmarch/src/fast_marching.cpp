@@ -33,9 +33,7 @@ struct Entry {
 };
 // Boost heaps are max-heaps for their comparator: "a below b" when a is later (larger value).
 struct Later {
-    bool operator()(const Entry& a, const Entry& b) const {
-        return a.value > b.value || (a.value == b.value && a.node > b.node);
-    }
+    bool operator()(const Entry& a, const Entry& b) const { return a.value > b.value; }
 };
 using LazyHeap = boost::heap::d_ary_heap<Entry, boost::heap::arity<4>, boost::heap::compare<Later>>;
 using MutableHeap = boost::heap::d_ary_heap<Entry, boost::heap::arity<4>, boost::heap::compare<Later>,
@@ -85,6 +83,7 @@ struct FastMarcher::Impl {
     std::vector<std::uint32_t> pending;       // target nodes not final yet in this propagation
     std::uint8_t epoch = kFirstEpoch;
     double spacing2 = 1;  // grid spacing squared
+    bool uniform = false; // every node holds the same tensor
     std::size_t accepted = 0, acceptedRun = 0, touchedRun = 0;
 
     bool heapEmpty() const { return opt.heap == HeapKind::Lazy ? lazy.heap.empty() : mut.heap.empty(); }
@@ -107,10 +106,15 @@ struct FastMarcher::Impl {
 
     void reset() {
         const GridGeometry& g = st.geometry();
-        if (U.size() != g.size()) U = core::Grid2<double>(g);
-        if (L.size() != g.size()) L = core::Grid2<std::int32_t>(g);
-        std::fill(U.data().begin(), U.data().end(), kInf);
-        std::fill(L.data().begin(), L.data().end(), -1);
+        if (U.size() != g.size())
+            U = core::Grid2<double>(g, kInf);
+        else
+            std::fill(U.data().begin(), U.data().end(), kInf);
+        if (L.size() != g.size())
+            L = core::Grid2<std::int32_t>(g, -1);
+        else
+            std::fill(L.data().begin(), L.data().end(), -1);
+        S.resize(g.size());
         for (std::size_t i = 0; i < S.size(); ++i) S[i] = st.inside(i) ? kFar : kWall;
         lazy.heap.clear();
         mut.heap.clear();
@@ -158,10 +162,27 @@ struct FastMarcher::Impl {
         return Point2(dc, dr);
     }
 
-    template <class Q>
+    template <bool Uniform, class Q>
     void relaxFrom(Q& q, std::uint32_t y);
-    template <class Q>
+    template <bool Uniform, class Q>
     void stepT(Q& q);
+    template <bool Uniform, class Q>
+    void runT(Q& q) {
+        while (!done()) stepT<Uniform>(q);
+    }
+    // Accepts one node (heap and metric kinds dispatched once per call).
+    void stepAny() {
+        if (opt.heap == HeapKind::Lazy)
+            uniform ? stepT<true>(lazy) : stepT<false>(lazy);
+        else
+            uniform ? stepT<true>(mut) : stepT<false>(mut);
+    }
+    void runAny() {
+        if (opt.heap == HeapKind::Lazy)
+            uniform ? runT<true>(lazy) : runT<false>(lazy);
+        else
+            uniform ? runT<true>(mut) : runT<false>(mut);
+    }
     template <class Q>
     void seed(Q& q, const Source& s, int label);
 
@@ -184,20 +205,20 @@ struct FastMarcher::Impl {
 
 // The inner loop: node y was just accepted; update every x whose stencil contains y, from
 // the one-sided value and the two stencil triangles of x that have y as a vertex.
-template <class Q>
+// Uniform: the metric is the same tensor everywhere (read once instead of per node).
+template <bool Uniform, class Q>
 void FastMarcher::Impl::relaxFrom(Q& q, std::uint32_t y) {
     const double uy = U[y];
     const std::int32_t ly = L[y];
     const Tensor2* tensors = metric->tensors().data().data();
     const double h2 = spacing2;  // stencil offsets are in grid steps; lengths are physical
-    for (const std::int32_t *e = st.reverseBegin(y), *end = st.reverseEnd(y); e != end; ++e) {
-        const std::uint32_t x = std::uint32_t(std::int64_t(y) + (*e >> 3));
-        const int k = *e & 7;
-        if (S[x] == epoch) continue;  // final; walls have no reverse entries
-        const Tensor2& m = tensors[x];
+    st.forEachReverse(y, [&](std::size_t xi, int k) {
+        const std::uint32_t x = std::uint32_t(xi);
+        if (S[x] == epoch) return;  // final; walls have no reverse entries
+        const Tensor2& m = Uniform ? tensors[0] : tensors[x];
         if (k == StencilField::kFallbackSlot) {  // truncated stencil: one-sided from a grid neighbour
             lower(q, x, uy + std::sqrt(h2 * m.quad(neighbourOffset(x, y))), ly);
-            continue;
+            return;
         }
         const StencilShape& sh = st.shape(x);
         const double ux = sh.dx[k], uyc = sh.dy[k];
@@ -222,17 +243,17 @@ void FastMarcher::Impl::relaxFrom(Q& q, std::uint32_t y) {
             }
         }
         lower(q, x, best, bestLabel);
-    }
+    });
 }
 
-template <class Q>
+template <bool Uniform, class Q>
 void FastMarcher::Impl::stepT(Q& q) {
     const std::uint32_t y = q.heap.top().node;
     q.heap.pop();
     S[y] = epoch;
     ++accepted;
     ++acceptedRun;
-    relaxFrom(q, y);
+    relaxFrom<Uniform>(q, y);
     if constexpr (std::is_same_v<Q, LazyQueue>) dropStaleLazy();
     updatePending(y);
 }
@@ -261,10 +282,9 @@ FastMarcher::FastMarcher(const core::MetricField& metric, FastMarchOptions optio
     d.opt = std::move(options);
     d.st = StencilField::build(metric, d.opt.stencil, mask);
     d.spacing2 = metric.geometry().spacing * metric.geometry().spacing;
+    const auto& t = metric.tensors().data();
+    d.uniform = std::all_of(t.begin(), t.end(), [&](const Tensor2& m) { return m == t.front(); });
     const GridGeometry& g = metric.geometry();
-    d.U = core::Grid2<double>(g, kInf);
-    d.L = core::Grid2<std::int32_t>(g, -1);
-    d.S.assign(g.size(), kFar);
     if (d.opt.heap == HeapKind::Mutable) d.mut.handles.resize(g.size());
     for (const Point2& t : d.opt.targets) {
         if (!t.allFinite() || !g.contains(t)) throw InputError("target point " + pointText(t) + " is outside the grid");
@@ -313,21 +333,14 @@ int FastMarcher::addSource(const Source& source) {
 bool FastMarcher::step() {
     Impl& d = *impl_;
     if (d.done()) return false;
-    if (d.opt.heap == HeapKind::Lazy)
-        d.stepT(d.lazy);
-    else
-        d.stepT(d.mut);
+    d.stepAny();
     return true;
 }
 
 bool FastMarcher::done() const { return impl_->done(); }
 
 StopReason FastMarcher::run() {
-    Impl& d = *impl_;
-    if (d.opt.heap == HeapKind::Lazy)
-        while (!d.done()) d.stepT(d.lazy);
-    else
-        while (!d.done()) d.stepT(d.mut);
+    impl_->runAny();
     return stopReason();
 }
 

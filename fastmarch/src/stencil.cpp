@@ -156,6 +156,7 @@ StencilField StencilField::build(const core::MetricField& metric, StencilKind ki
         }
         if (f.shapes_.size() == 1) f.shapeOf_ = {};  // one shape for all nodes: no per-node index
     }
+    f.usableBits_ = kind == StencilKind::EightNeighbour ? 0xff : 0x3f;
     f.buildValidity(mask);
     f.buildReverse();
     return f;
@@ -187,11 +188,16 @@ void StencilField::buildValidity(const core::Grid2<std::uint8_t>* mask) {
     std::vector<std::uint32_t> sat;
     if (mask) sat = outsideTable(g, inside_);
     const StencilShape eight = eightShape(g.width);
+    const int R = maxRadius();  // without a mask, nodes at least R from the edges see every offset
     for (int r = 0; r < g.height; ++r)
         for (int c = 0; c < g.width; ++c) {
             const std::size_t x = g.index(r, c);
             if (!inside(x)) continue;
             const StencilShape& s = shape(x);
+            if (!mask && r >= R && c >= R && r < g.height - R && c < g.width - R) {
+                valid_[x] = std::uint8_t((1u << s.count) - 1);
+                continue;
+            }
             valid_[x] = usableOffsets(s, r, c, sat);
             if (valid_[x] == (1u << s.count) - 1 || kind_ == StencilKind::EightNeighbour) continue;
             // Truncated stencil (grid edge or wall): add one-sided updates from the usable
@@ -204,6 +210,9 @@ void StencilField::buildValidity(const core::Grid2<std::uint8_t>* mask) {
         }
 }
 
+// Reverse stencils in CSR form. A node y whose reverse list is the mirror of its own stencil
+// (every usable neighbour y - o_j shares y's shape, and nothing else points at y) is only
+// flagged: with a locally constant metric that is almost every node, so the lists stay small.
 void StencilField::buildReverse() {
     const std::size_t n = geom_.size();
     const StencilShape eight = eightShape(geom_.width);
@@ -218,10 +227,37 @@ void StencilField::buildReverse() {
     };
     reverseStart_.assign(n + 1, 0);
     for (std::size_t x = 0; x < n; ++x) forEachEntry(x, [&](std::size_t y, std::int32_t) { ++reverseStart_[y + 1]; });
+    std::size_t mirroredCount = 0, insideCount = 0;
+    for (std::size_t y = 0; y < n; ++y) {
+        if (!inside(y)) continue;
+        ++insideCount;
+        const unsigned v = valid_[y] & usableBits_;
+        std::uint32_t bits = 0;
+        for (unsigned b = v; b; b &= b - 1) ++bits;
+        bool mirror = bits == reverseStart_[y + 1];
+        const std::uint32_t own = shapeOf_.empty() ? 0 : shapeOf_[y];
+        for (int k = 0; k < 8 && mirror && !shapeOf_.empty(); ++k)
+            if (v >> k & 1) mirror = shapeOf_[std::size_t(std::int64_t(y) + shape(y).linear[k])] == own;
+        if (!mirror) continue;
+        ++mirroredCount;
+        reverseStart_[y + 1] = 0;
+        valid_[y] = std::uint8_t(valid_[y] | (kind_ == StencilKind::Adaptive ? kMirrorBit : 0));
+    }
+    allMirrored_ = mirroredCount == insideCount;
+    if (kind_ == StencilKind::EightNeighbour && !allMirrored_) {  // no spare bit: store every list
+        reverseStart_.assign(n + 1, 0);
+        for (std::size_t x = 0; x < n; ++x) forEachEntry(x, [&](std::size_t y, std::int32_t) { ++reverseStart_[y + 1]; });
+    }
+    // Inclusive prefix sums: reverseStart_[y + 1] = end of y's list, used as a cursor that the
+    // fill pass moves down to the start of the list; a final shift restores the CSR layout.
     for (std::size_t y = 0; y < n; ++y) reverseStart_[y + 1] += reverseStart_[y];
-    reverse_.resize(reverseStart_[n]);
-    std::vector<std::uint32_t> fill(reverseStart_.begin(), reverseStart_.end() - 1);
-    for (std::size_t x = 0; x < n; ++x) forEachEntry(x, [&](std::size_t y, std::int32_t e) { reverse_[fill[y]++] = e; });
+    reverse_.assign(reverseStart_[n], 0);
+    for (std::size_t x = 0; x < n; ++x)
+        forEachEntry(x, [&](std::size_t y, std::int32_t e) {
+            if (!mirrored(y)) reverse_[--reverseStart_[y + 1]] = e;
+        });
+    for (std::size_t y = 0; y < n; ++y) reverseStart_[y] = reverseStart_[y + 1];
+    reverseStart_[n] = std::uint32_t(reverse_.size());
     fallback_ = {};
 }
 

@@ -56,20 +56,24 @@ TEST(StencilField, ReverseStencilsMatchForwardStencilsOnAVaryingMetric) {
     EXPECT_GT(st.shapeCount(), 3u);
     std::map<std::tuple<std::size_t, std::size_t, int>, int> seen;
     std::size_t fallbacks = 0;
-    for (std::size_t y = 0; y < g.size(); ++y)
-        for (const std::int32_t* e = st.reverseBegin(y); e != st.reverseEnd(y); ++e) {
-            const std::size_t x = std::size_t(std::int64_t(y) + (*e >> 3));
-            if ((*e & 7) == StencilField::kFallbackSlot) {
+    std::size_t mirrored = 0;
+    for (std::size_t y = 0; y < g.size(); ++y) {
+        mirrored += st.mirrored(y);
+        st.forEachReverse(y, [&](std::size_t x, int k) {
+            if (k == StencilField::kFallbackSlot) {
                 // one-sided fallback: only for truncated stencils, from an 8-neighbour
                 ++fallbacks;
                 EXPECT_NE(st.validMask(x), 0x3f);
                 EXPECT_LE(std::abs(g.rowOf(x) - g.rowOf(y)), 1);
                 EXPECT_LE(std::abs(g.colOf(x) - g.colOf(y)), 1);
-                continue;
+                return;
             }
-            ++seen[{y, x, *e & 7}];
-        }
+            ++seen[{y, x, k}];
+        });
+    }
     EXPECT_GT(fallbacks, 0u);  // the grid edge truncates some stencils
+    EXPECT_GT(mirrored, g.size() / 10);  // stored lists only where the shape changes
+    EXPECT_LT(mirrored, g.size());
     std::size_t forward = 0;
     for (std::size_t x = 0; x < g.size(); ++x) {
         const StencilShape& s = st.shape(x);
@@ -112,6 +116,12 @@ TEST(StencilField, EightNeighbourIsOneSharedShape) {
     const StencilField st = StencilField::build(core::MetricField::euclidean(g), StencilKind::EightNeighbour);
     EXPECT_EQ(st.shapeCount(), 1u);
     EXPECT_EQ(st.shape(40).count, 8);
-    EXPECT_EQ(st.reverseEnd(40) - st.reverseBegin(40), 8);  // interior node
-    EXPECT_EQ(st.reverseEnd(0) - st.reverseBegin(0), 3);    // corner
+    auto reverseCount = [&](std::size_t y) {
+        int n = 0;
+        st.forEachReverse(y, [&](std::size_t, int) { ++n; });
+        return n;
+    };
+    EXPECT_EQ(reverseCount(40), 8);  // interior node
+    EXPECT_EQ(reverseCount(0), 3);   // corner
+    EXPECT_TRUE(st.mirrored(40));
 }

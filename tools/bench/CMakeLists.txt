@@ -1,1 +1,3 @@
 # Google Benchmark programs (Release builds): one file per module.
+add_executable(bench_fastmarch bench_fastmarch.cpp)
+target_link_libraries(bench_fastmarch PRIVATE riemesh::fastmarch benchmark::benchmark riemesh::warnings)

@@ -81,11 +81,33 @@ public:
     const StencilShape& shape(std::size_t x) const { return shapes_[shapeOf_.empty() ? 0 : shapeOf_[x]]; }
     /// Bit k set when offset k of node x leads to a usable node (in the grid, inside the mask,
     /// not across a wall). Zero for nodes outside the mask.
-    std::uint8_t validMask(std::size_t x) const { return valid_[x]; }
+    std::uint8_t validMask(std::size_t x) const { return std::uint8_t(valid_[x] & usableBits_); }
+    /// True when the reverse stencil of y is the mirror of y's own stencil (every node around y
+    /// shares y's shape, as with a locally constant metric): then it is not stored.
+    bool mirrored(std::size_t y) const { return allMirrored_ || (valid_[y] & kMirrorBit) != 0; }
+
+    /// Calls f(x, k) for every node x whose stencil offset k leads to y (k == kFallbackSlot for
+    /// one-sided fallback updates). Mirrored nodes enumerate their own (centrally symmetric)
+    /// stencil: x = y - o_j(y) with k = j; the others read the CSR lists.
+    template <class F>
+    void forEachReverse(std::size_t y, F&& f) const {
+        if (mirrored(y)) {
+            const StencilShape& s = shape(y);
+            const unsigned v = valid_[y];
+            const int half = s.count / 2;
+            for (int j = 0; j < s.count; ++j) {
+                const int opp = j < half ? j + half : j - half;
+                if (v >> opp & 1) f(std::size_t(std::int64_t(y) + s.linear[opp]), j);
+            }
+            return;
+        }
+        for (const std::int32_t *e = reverseBegin(y), *end = reverseEnd(y); e != end; ++e)
+            f(std::size_t(std::int64_t(y) + (*e >> 3)), *e & 7);
+    }
     /// True when node x is inside the mask (always true without a mask).
     bool inside(std::size_t x) const { return inside_.empty() || inside_[x] != 0; }
 
-    /// Reverse stencil of node y: entries e in [reverseBegin(y), reverseEnd(y)) encode
+    /// Stored reverse stencil of a node y that is not mirrored(): entries e in [reverseBegin(y), reverseEnd(y)) encode
     /// x = y + (e >> 3) and k = e & 7 with x + o_k(x) = y. k == kFallbackSlot marks a one-sided
     /// fallback update of x from its grid neighbour y: nodes whose stencil is truncated by the
     /// grid edge or a wall also take one-sided updates from their usable 8 neighbours.
@@ -102,6 +124,8 @@ public:
     /// Slot number of fallback entries (never a stencil index: shapes hold at most 6 offsets
     /// when fallbacks exist).
     static constexpr int kFallbackSlot = 7;
+    /// Bit of valid_ marking a mirrored node (adaptive stencils use bits 0..5).
+    static constexpr std::uint8_t kMirrorBit = 0x80;
 
 private:
     std::uint8_t usableOffsets(const StencilShape& s, int r, int c, const std::vector<std::uint32_t>& sat) const;
@@ -112,7 +136,9 @@ private:
     StencilKind kind_ = StencilKind::Adaptive;
     std::vector<StencilShape> shapes_;      ///< distinct shapes
     std::vector<std::uint32_t> shapeOf_;    ///< shape index per node (empty: all use shape 0)
-    std::vector<std::uint8_t> valid_;       ///< usable-offset bits per node
+    std::vector<std::uint8_t> valid_;       ///< usable-offset bits per node (+ kMirrorBit)
+    std::uint8_t usableBits_ = 0x3f;        ///< bits of valid_ that are offsets
+    bool allMirrored_ = false;              ///< one symmetric shape and no fallbacks anywhere
     std::vector<std::uint8_t> inside_;      ///< mask copy (empty without a mask)
     std::vector<std::uint8_t> fallback_;    ///< fallback 8-neighbour bits (only while building)
     std::vector<std::uint32_t> reverseStart_;  ///< CSR row starts, size + 1 entries
