@@ -5,6 +5,7 @@ add_executable(riemesh
   suggest.cpp
   metric_spec.cpp
   cmd_check.cpp
+  cmd_distance.cpp
   cmd_convert.cpp
 )
-target_link_libraries(riemesh PRIVATE riemesh::core CLI11::CLI11 nlohmann_json::nlohmann_json riemesh::warnings)
+target_link_libraries(riemesh PRIVATE riemesh::core riemesh::fastmarch riemesh::imaging CLI11::CLI11 nlohmann_json::nlohmann_json riemesh::warnings)

@@ -49,6 +49,7 @@ private:
 
 // One registration function per subcommand (implemented in cmd_<name>.cpp):
 void registerCheck(CLI::App& app, const Context& ctx);
+void registerDistance(CLI::App& app, const Context& ctx);
 void registerConvert(CLI::App& app, const Context& ctx);
 
 }  // namespace riemesh::cli

@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
     // Every subcommand: declare registerX in command.hpp, implement it in cmd_x.cpp
     // (listed in tools/cli/CMakeLists.txt) and call it here.
     riemesh::cli::registerCheck(app, ctx);
+    riemesh::cli::registerDistance(app, ctx);
     riemesh::cli::registerConvert(app, ctx);
     for (CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) s->fallthrough();
 
