@@ -10,7 +10,11 @@ add_library(riemesh_imaging
   src/approximation.cpp
   src/render.cpp
   src/grid_mesh.cpp
+  src/pixel_mesh.cpp
+  src/data_dependent.cpp
+  src/planar_delaunay.cpp
+  src/image_approximation.cpp
 )
 add_library(riemesh::imaging ALIAS riemesh_imaging)
 target_include_directories(riemesh_imaging PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(riemesh_imaging PUBLIC riemesh::core opencv_core PRIVATE opencv_imgproc opencv_imgcodecs riemesh::warnings)
+target_link_libraries(riemesh_imaging PUBLIC riemesh::core opencv_core PRIVATE riemesh::refine opencv_imgproc opencv_imgcodecs riemesh::warnings)

@@ -7,3 +7,5 @@ riemesh_test(imaging_approximation_test approximation_test.cpp LIBS riemesh::ima
 riemesh_test(imaging_render_test render_test.cpp LIBS riemesh::imaging)
 riemesh_test(imaging_image_metric_test image_metric_test.cpp LIBS riemesh::imaging)
 riemesh_test(imaging_metric_picture_test metric_picture_test.cpp LIBS riemesh::imaging)
+riemesh_test(imaging_data_dependent_test data_dependent_test.cpp LIBS riemesh::imaging)
+riemesh_test(imaging_image_approximation_test image_approximation_test.cpp LIBS riemesh::imaging)

@@ -1,3 +1,5 @@
 # Google Benchmark programs (Release builds): one file per module.
 add_executable(bench_fastmarch bench_fastmarch.cpp)
 target_link_libraries(bench_fastmarch PRIVATE riemesh::fastmarch benchmark::benchmark riemesh::warnings)
+add_executable(bench_image bench_image.cpp)
+target_link_libraries(bench_image PRIVATE riemesh::imaging benchmark::benchmark riemesh::warnings)

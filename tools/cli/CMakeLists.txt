@@ -7,5 +7,7 @@ add_executable(riemesh
   cmd_check.cpp
   cmd_distance.cpp
   cmd_convert.cpp
+  cmd_metric.cpp
+  cmd_image.cpp
 )
-target_link_libraries(riemesh PRIVATE riemesh::core riemesh::fastmarch riemesh::imaging CLI11::CLI11 nlohmann_json::nlohmann_json riemesh::warnings)
+target_link_libraries(riemesh PRIVATE riemesh::core riemesh::fastmarch riemesh::imaging riemesh::refine CLI11::CLI11 nlohmann_json::nlohmann_json riemesh::warnings)

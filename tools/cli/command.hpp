@@ -51,5 +51,7 @@ private:
 void registerCheck(CLI::App& app, const Context& ctx);
 void registerDistance(CLI::App& app, const Context& ctx);
 void registerConvert(CLI::App& app, const Context& ctx);
+void registerMetric(CLI::App& app, const Context& ctx);
+void registerImage(CLI::App& app, const Context& ctx);
 
 }  // namespace riemesh::cli

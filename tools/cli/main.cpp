@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
     riemesh::cli::registerCheck(app, ctx);
     riemesh::cli::registerDistance(app, ctx);
     riemesh::cli::registerConvert(app, ctx);
+    riemesh::cli::registerMetric(app, ctx);
+    riemesh::cli::registerImage(app, ctx);
     for (CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) s->fallthrough();
 
     try {

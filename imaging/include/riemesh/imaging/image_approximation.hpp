@@ -1,0 +1,67 @@
+#pragma once
+/// \file image_approximation.hpp
+/// The image-to-triangulation pipeline (DESIGN.md 2.6):
+/// image -> metric (image_metric.hpp) scaled to the sampling budget -> farthest point sampling
+/// with the fast-marching kernel, started from points on the rectangle's boundary (corners
+/// included, so the mesh covers every pixel centre) -> triangulation of the samples ->
+/// vertex values (least squares or interpolation) -> data-dependent improvement
+/// (error-driven insertion of the rest of the budget, L2-reducing flips; data_dependent.hpp)
+/// -> rendering at the input size, PSNR and SSIM.
+///
+/// The sampling can run on a coarser copy of the pixel grid (`samplingSpacingPx` > 1: the metric
+/// taken every s-th pixel, tensors unchanged since they are in pixel units); the samples then sit
+/// on those nodes, the boundary points keep their exact positions on the rectangle.
+
+#include "riemesh/core/trimesh.hpp"
+#include "riemesh/imaging/approximation.hpp"
+#include "riemesh/imaging/data_dependent.hpp"
+#include "riemesh/imaging/image_metric.hpp"
+#include "riemesh/imaging/image_values.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace riemesh::imaging {
+
+struct ImageApproximationOptions {
+    std::size_t vertices = 0;            ///< vertex budget (>= 3, <= pixel count)
+    ImageMetricOptions metric;           ///< kind and parameters; budget.vertices is set by the pipeline
+    FitMethod fit = FitMethod::LeastSquares;
+    /// Share of the budget left to error-driven insertion (0 = every vertex from the metric sampling).
+    double insertFraction = 0.4;
+    int flipRounds = 4;                  ///< data-dependent flip rounds (0 = keep the Delaunay connectivity)
+    int samplingSpacingPx = 2;           ///< node spacing of the sampling grid, pixels (1 = every pixel)
+    double boundarySpacingFactor = 1.0;  ///< boundary point spacing relative to sqrt(pixels / sampled vertices)
+    /// Called with a stage name as each stage starts ("metric", "sampling", ...); may be empty.
+    std::function<void(const std::string&)> progress;
+};
+
+/// Seconds spent in each stage.
+struct ImageApproximationTimings {
+    double metric = 0, sampling = 0, triangulation = 0, fit = 0, improve = 0, render = 0;
+    double total() const { return metric + sampling + triangulation + fit + improve + render; }
+};
+
+struct ImageApproximationResult {
+    core::TriMesh mesh;          ///< covers the pixel rectangle; attributes = vertex values (channels each, 8-bit scale)
+    int channels = 0;            ///< 1 (grey) or 3 (B, G, R)
+    cv::Mat rendering;           ///< PL rendering at the input size, 8-bit, rounded and clamped
+    double psnr = 0;             ///< dB, against the 8-bit reference (image_quality.hpp)
+    double ssim = 0;             ///< mean SSIM, averaged over channels
+    double psnrBeforeImprove = 0;///< dB of the sampled triangulation with fitted values, before data-dependent steps
+    std::size_t sampledVertices = 0;   ///< vertices from the metric sampling (boundary included)
+    std::size_t insertedVertices = 0;  ///< vertices from error-driven insertion
+    std::size_t flips = 0;             ///< data-dependent flips
+    double meanAnisotropy = 1;         ///< of the metric (sqrt(l2/l1), mean over pixels)
+    ImageApproximationTimings timings;
+};
+
+/// Runs the pipeline on `image` (see ImageValues for depth/alpha handling). Throws
+/// core::InputError for an image smaller than 2 x 2 pixels or a budget below 3 or above the pixel count.
+ImageApproximationResult approximateImage(const ImageValues& image, const ImageApproximationOptions& options);
+
+}  // namespace riemesh::imaging

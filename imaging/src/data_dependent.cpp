@@ -1,0 +1,86 @@
+#include "riemesh/imaging/data_dependent.hpp"
+
+#include "pixel_mesh.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace riemesh::imaging {
+
+namespace {
+
+/// Refits the values on the current mesh; returns the MSE.
+double refit(detail::PixelMesh& pm, const ImageValues& image, const FitOptions& fit) {
+    const core::TriMesh m = pm.toTriMesh();
+    const PixelMap map = pm.toPixelMap();
+    FitResult r = fitVertexValues(m, map, image, fit);
+    pm.setValues(std::move(r.values));
+    return r.mse;
+}
+
+/// One insertion batch: splits the `count` worst triangles at their worst pixels; returns the
+/// number of vertices inserted and flips made.
+std::pair<std::size_t, std::size_t> insertBatch(detail::PixelMesh& pm, std::size_t count,
+                                                const DataDependentOptions& o) {
+    const int n = pm.triangleCount();
+    std::vector<double> err(static_cast<std::size_t>(n));
+    for (int t = 0; t < n; ++t) err[std::size_t(t)] = pm.triangleError(t);
+    std::vector<int> order(static_cast<std::size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    const std::size_t take = std::min<std::size_t>(order.size(), count * 2);  // spare ones for rejected splits
+    std::partial_sort(order.begin(), order.begin() + long(take), order.end(),
+                      [&](int a, int b) { return err[std::size_t(a)] > err[std::size_t(b)]; });
+    std::size_t inserted = 0;
+    std::vector<std::array<int, 2>> queue;
+    for (std::size_t i = 0; i < take && inserted < count; ++i) {
+        const int t = order[i];
+        const long p = pm.worstInteriorPixel(t, o.minDoubleAreaPx2);
+        if (p < 0) continue;
+        pm.splitAtPixel(t, p);
+        ++inserted;
+        for (int s : pm.lastSplit())
+            for (int k = 0; k < 3; ++k) queue.push_back({s, k});
+    }
+    const std::size_t flips = pm.flipSweep(std::move(queue), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
+    return {inserted, flips};
+}
+
+}  // namespace
+
+DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues& image,
+                                    const DataDependentOptions& o) {
+    core::validateMesh(mesh, "image mesh");
+    const PixelMap map = rasterizeMesh(mesh, image.width, image.height);
+    FitResult first = fitVertexValues(mesh, map, image, o.fit);
+    DataDependentResult r;
+    r.mseHistory.push_back(first.mse);
+    detail::PixelMesh pm(mesh, map, image, std::move(first.values));
+    while (r.inserted < o.insertVertices) {
+        const std::size_t want = std::min(o.insertVertices - r.inserted,
+                                          std::max<std::size_t>(1, std::size_t(o.insertBatchFraction * pm.vertexCount())));
+        const auto [added, flips] = insertBatch(pm, want, o);
+        r.inserted += added;
+        r.flips += flips;
+        r.mseHistory.push_back(refit(pm, image, o.fit));
+        if (added == 0) break;
+    }
+    r.stop = o.flipRounds > 0 ? DataDependentStop::RoundLimit : DataDependentStop::NoFlips;
+    for (int round = 0; round < o.flipRounds; ++round) {
+        const std::size_t flips = pm.flipSweep(pm.interiorEdges(), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
+        r.flips += flips;
+        if (flips == 0) {
+            r.stop = DataDependentStop::Converged;
+            break;
+        }
+        r.mseHistory.push_back(refit(pm, image, o.fit));
+    }
+    r.mesh = pm.toTriMesh();
+    const PixelMap finalMap = pm.toPixelMap();
+    r.fit.channels = image.channels;
+    r.fit.values = pm.values();
+    r.fit.pixels = finalMap.pixelCount() - finalMap.uncovered;
+    r.fit.mse = plMeanSquaredError(r.mesh, finalMap, image, r.fit.values);
+    return r;
+}
+
+}  // namespace riemesh::imaging

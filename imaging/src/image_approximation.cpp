@@ -1,0 +1,161 @@
+#include "riemesh/imaging/image_approximation.hpp"
+
+#include "riemesh/core/error.hpp"
+#include "riemesh/imaging/image_quality.hpp"
+#include "riemesh/imaging/pixel_map.hpp"
+#include "riemesh/imaging/planar_delaunay.hpp"
+#include "riemesh/imaging/render.hpp"
+#include "riemesh/refine/farthest_point_sampling.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+
+namespace riemesh::imaging {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+void validate(const ImageValues& image, const ImageApproximationOptions& o) {
+    if (image.width < 2 || image.height < 2)
+        throw core::InputError("image approximation: the image must be at least 2 x 2 pixels, got " +
+                               std::to_string(image.width) + " x " + std::to_string(image.height));
+    if (o.vertices < 3 || o.vertices > image.pixelCount())
+        throw core::InputError("image approximation: vertex budget " + std::to_string(o.vertices) +
+                               " must be between 3 and the pixel count " + std::to_string(image.pixelCount()));
+    if (!(o.insertFraction >= 0 && o.insertFraction < 1))
+        throw core::InputError("image approximation: insertFraction must be in [0, 1)");
+    if (o.samplingSpacingPx < 1) throw core::InputError("image approximation: samplingSpacingPx must be >= 1");
+    if (!(o.boundarySpacingFactor > 0)) throw core::InputError("image approximation: boundarySpacingFactor must be > 0");
+    if (o.flipRounds < 0) throw core::InputError("image approximation: flipRounds must be >= 0");
+}
+
+/// The metric every s-th pixel (same tensors, spacing s).
+core::MetricField subsample(const core::MetricField& m, int s) {
+    if (s == 1) return m;
+    const core::GridGeometry& g = m.geometry();
+    core::GridGeometry c;
+    c.width = (g.width - 1) / s + 1;
+    c.height = (g.height - 1) / s + 1;
+    c.spacing = double(s);
+    core::Grid2<core::Tensor2> t(c);
+    for (int r = 0; r < c.height; ++r)
+        for (int col = 0; col < c.width; ++col) t(r, col) = m.node(r * s, col * s);
+    return core::MetricField(std::move(t));
+}
+
+/// Farthest point samples: the exact boundary points first, then the FPS points.
+std::vector<core::Point2> samplePoints(const core::MetricField& metric, const std::vector<core::Point2>& boundary,
+                                       std::size_t total, int spacing) {
+    const core::GridGeometry& g = metric.geometry();
+    const core::Point2 maxC = g.maxCorner();
+    std::vector<core::Point2> snapped;
+    std::set<std::pair<long, long>> seen;
+    for (const core::Point2& p : boundary) {
+        const core::Point2 q(std::min(std::round(p.x() / spacing) * spacing, maxC.x()),
+                             std::min(std::round(p.y() / spacing) * spacing, maxC.y()));
+        if (seen.emplace(std::lround(q.x()), std::lround(q.y())).second) snapped.push_back(q);
+    }
+    std::vector<core::Point2> out = boundary;
+    const std::size_t extra = total > boundary.size() ? total - boundary.size() : 0;
+    if (extra == 0) return out;
+    refine::FarthestPointOptions fo;
+    fo.initialPoints = snapped;
+    fo.maxPoints = std::min(snapped.size() + extra, g.size());
+    const refine::FarthestPointResult r = refine::farthestPointSampling(metric, fo);
+    // Samples on the last column/row of a coarse grid sit less than `spacing` px from the image's
+    // right/bottom side: put them on it, so no sliver is left between them and the boundary.
+    double right = 0, bottom = 0;
+    for (const core::Point2& p : boundary) right = std::max(right, p.x()), bottom = std::max(bottom, p.y());
+    for (auto it = r.points.begin() + long(snapped.size()); it != r.points.end(); ++it) {
+        core::Point2 p = *it;
+        if (p.x() >= maxC.x() - 1e-9) p.x() = right;
+        if (p.y() >= maxC.y() - 1e-9) p.y() = bottom;
+        out.push_back(p);
+    }
+    return out;
+}
+
+/// Sampling grid spacing: the requested one unless the coarse grid would be too small for the sample.
+int samplingSpacing(const ImageValues& image, std::size_t sampled, int requested) {
+    for (int s = requested; s > 1; --s) {
+        const double nodes = double((image.width - 1) / s + 1) * double((image.height - 1) / s + 1);
+        if (nodes >= 2.0 * double(sampled)) return s;
+    }
+    return 1;
+}
+
+void report(const ImageApproximationOptions& o, const char* stage) {
+    if (o.progress) o.progress(stage);
+}
+
+}  // namespace
+
+ImageApproximationResult approximateImage(const ImageValues& image, const ImageApproximationOptions& o) {
+    validate(image, o);
+    ImageApproximationResult r;
+    r.channels = image.channels;
+    const std::size_t sampled = std::max<std::size_t>(4, std::size_t(std::lround(double(o.vertices) * (1 - o.insertFraction))));
+
+    report(o, "metric");
+    auto t = Clock::now();
+    ImageMetricOptions mo = o.metric;
+    mo.budget.vertices = double(sampled);
+    const ImageMetricResult metric = imageMetric(image, mo);
+    r.meanAnisotropy = metric.meanAnisotropy;
+    r.timings.metric = since(t);
+
+    report(o, "sampling");
+    t = Clock::now();
+    const double spacing = o.boundarySpacingFactor * std::sqrt(double(image.pixelCount()) / double(sampled));
+    std::vector<core::Point2> boundary = rectangleBoundaryPoints(image.width, image.height, spacing);
+    if (boundary.size() * 2 > sampled) boundary = rectangleBoundaryPoints(image.width, image.height, 1e18);  // corners only
+    const int s = samplingSpacing(image, sampled, o.samplingSpacingPx);
+    const std::vector<core::Point2> points = samplePoints(subsample(metric.metric, s), boundary, sampled, s);
+    r.timings.sampling = since(t);
+
+    report(o, "triangulation");
+    t = Clock::now();
+    const core::TriMesh mesh = delaunayTriangulation(points, image.width, image.height);
+    r.sampledVertices = mesh.vertexCount();
+    r.timings.triangulation = since(t);
+
+    report(o, "fit");
+    t = Clock::now();
+    DataDependentOptions dd;
+    dd.fit.method = o.fit;
+    dd.flipRounds = o.flipRounds;
+    dd.insertVertices = o.vertices > mesh.vertexCount() ? o.vertices - mesh.vertexCount() : 0;
+    {
+        const PixelMap map = rasterizeMesh(mesh, image.width, image.height);
+        FitOptions fo;
+        fo.method = o.fit;
+        const FitResult fit = fitVertexValues(mesh, map, image, fo);
+        r.psnrBeforeImprove = 10 * std::log10(255.0 * 255.0 / std::max(fit.mse, 1e-12));
+    }
+    r.timings.fit = since(t);
+
+    report(o, "improve");
+    t = Clock::now();
+    DataDependentResult improved = improveForImage(mesh, image, dd);
+    r.mesh = std::move(improved.mesh);
+    r.insertedVertices = improved.inserted;
+    r.flips = improved.flips;
+    r.timings.improve = since(t);
+
+    report(o, "render");
+    t = Clock::now();
+    const PixelMap map = rasterizeMesh(r.mesh, image.width, image.height);
+    r.rendering = toMat8(renderPiecewiseLinear(r.mesh, map, r.mesh.attributes, image.channels));
+    const cv::Mat reference = toMat8(image);
+    r.psnr = psnr(reference, r.rendering);
+    r.ssim = ssim(reference, r.rendering);
+    r.timings.render = since(t);
+    return r;
+}
+
+}  // namespace riemesh::imaging

@@ -1,0 +1,46 @@
+#include "riemesh/imaging/data_dependent.hpp"
+#include "riemesh/imaging/grid_mesh.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace riemesh;
+
+TEST(DataDependent, FlipsAndInsertionLowerTheErrorAndKeepTheMeshValid) {
+    imaging::ImageValues img;
+    img.width = 64, img.height = 64, img.channels = 1;
+    img.data.resize(64 * 64);
+    for (int r = 0; r < 64; ++r)
+        for (int c = 0; c < 64; ++c) img.at(r, c, 0) = (c + 0.7 * r > 50) ? 200.f : 40.f;  // a tilted edge
+    const core::TriMesh grid = imaging::rectangleGridMesh(64, 64, 8, 8);
+    imaging::DataDependentOptions flipsOnly;
+    const auto a = imaging::improveForImage(grid, img, flipsOnly);
+    EXPECT_GT(a.flips, 0u);
+    EXPECT_LT(a.fit.mse, a.mseHistory.front());
+    for (std::size_t i = 1; i < a.mseHistory.size(); ++i) EXPECT_LE(a.mseHistory[i], a.mseHistory[i - 1] * 1.05);
+    EXPECT_TRUE(core::checkMesh(a.mesh).ok()) << core::checkMesh(a.mesh).summary();
+    imaging::DataDependentOptions insert = flipsOnly;
+    insert.insertVertices = 40;
+    const auto b = imaging::improveForImage(grid, img, insert);
+    EXPECT_EQ(b.inserted, 40u);
+    EXPECT_EQ(b.mesh.vertexCount(), 64u + 40u);
+    EXPECT_LT(b.fit.mse, a.fit.mse);
+    EXPECT_TRUE(core::checkMesh(b.mesh).ok());
+    double area = 0;
+    for (std::size_t t = 0; t < b.mesh.triangleCount(); ++t) area += 0.5 * b.mesh.doubleArea(t);
+    EXPECT_NEAR(area, 63.0 * 63.0, 1e-6);
+}
+
+TEST(DataDependent, NoRoundsKeepsTheMesh) {
+    imaging::ImageValues img;
+    img.width = 20, img.height = 20, img.channels = 3;
+    img.data.assign(20 * 20 * 3, 77.f);
+    const core::TriMesh grid = imaging::rectangleGridMesh(20, 20, 4, 4);
+    imaging::DataDependentOptions o;
+    o.flipRounds = 0;
+    const auto r = imaging::improveForImage(grid, img, o);
+    EXPECT_EQ(r.stop, imaging::DataDependentStop::NoFlips);
+    EXPECT_EQ(r.mesh.triangles, grid.triangles);
+    EXPECT_LT(r.fit.mse, 1e-8);
+}

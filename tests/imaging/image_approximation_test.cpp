@@ -1,0 +1,115 @@
+#include "riemesh/imaging/image_approximation.hpp"
+#include "riemesh/imaging/planar_delaunay.hpp"
+#include "riemesh/core/error.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace riemesh;
+
+namespace {
+
+imaging::ImageValues make(int w, int h, int ch, auto f) {
+    imaging::ImageValues v;
+    v.width = w, v.height = h, v.channels = ch;
+    v.data.resize(std::size_t(w) * h * ch);
+    for (int r = 0; r < h; ++r)
+        for (int c = 0; c < w; ++c)
+            for (int k = 0; k < ch; ++k) v.at(r, c, k) = float(f(r, c, k));
+    return v;
+}
+
+/// Mean over triangles near x = edgeX of |cos| between the triangle's long axis and the y axis,
+/// and their mean aspect ratio (sqrt of the eigenvalue ratio of the vertex scatter).
+std::pair<double, double> shapeNearEdge(const core::TriMesh& m, double edgeX, double band) {
+    double cosSum = 0, aspectSum = 0;
+    int count = 0;
+    for (const auto& t : m.triangles) {
+        const core::Point2 c = (m.vertices[t[0]] + m.vertices[t[1]] + m.vertices[t[2]]) / 3.0;
+        if (std::abs(c.x() - edgeX) > band) continue;
+        Eigen::Matrix2d s = Eigen::Matrix2d::Zero();
+        for (int k : t) s += (m.vertices[k] - c) * (m.vertices[k] - c).transpose();
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(s);
+        cosSum += std::abs(es.eigenvectors().col(1).y());
+        aspectSum += std::sqrt(es.eigenvalues()(1) / std::max(es.eigenvalues()(0), 1e-12));
+        ++count;
+    }
+    return {cosSum / count, aspectSum / count};
+}
+
+}  // namespace
+
+TEST(ImageApproximation, StraightEdgeGivesTrianglesElongatedAlongIt) {
+    const auto img = make(96, 96, 1, [](int, int c, int) { return c + 0.5 > 48 ? 220.0 : 30.0; });
+    // With the Euclidean Delaunay connectivity alone (flipRounds = 0) the samples are anisotropic but
+    // the triangles are not reliably aligned; the data-dependent flips align them with the edge.
+    for (int flips : {4}) {
+        imaging::ImageApproximationOptions o;
+        o.vertices = 200;
+        o.insertFraction = 0;
+        o.flipRounds = flips;
+        o.samplingSpacingPx = 1;
+        const auto r = imaging::approximateImage(img, o);
+        EXPECT_TRUE(core::checkMesh(r.mesh).ok());
+        const auto [cosY, aspect] = shapeNearEdge(r.mesh, 47.5, 2.0);
+        EXPECT_GT(cosY, 0.85) << "flip rounds " << flips;
+        EXPECT_GT(aspect, 2.0) << "flip rounds " << flips;
+        EXPECT_GT(r.meanAnisotropy, 1.0);
+    }
+}
+
+TEST(ImageApproximation, ConstantAndRampAreExactEverywhere) {
+    for (int ch : {1, 3}) {
+        const auto ramp = make(60, 40, ch, [](int r, int c, int k) { return 20.0 + 2 * c + 2 * r + 5 * k; /* below 255: no clamping */ });
+        for (auto fit : {imaging::FitMethod::LeastSquares, imaging::FitMethod::Interpolate}) {
+            imaging::ImageApproximationOptions o;
+            o.vertices = 60;
+            o.fit = fit;
+            const auto r = imaging::approximateImage(ramp, o);
+            EXPECT_TRUE(std::isinf(r.psnr) || r.psnr > 60) << ch << " " << int(fit) << " psnr " << r.psnr << " before " << r.psnrBeforeImprove << " v " << r.mesh.vertexCount();
+            EXPECT_EQ(r.rendering.channels(), ch);
+            EXPECT_EQ(r.rendering.cols, 60);
+            EXPECT_EQ(r.mesh.attributeCount, ch);
+        }
+    }
+}
+
+TEST(ImageApproximation, MeshCoversThePixelRectangleAndMeetsTheBudget) {
+    const auto img = make(80, 50, 3, [](int r, int c, int k) { return 128 + 100 * std::sin(0.3 * c + k) * std::cos(0.2 * r); });
+    imaging::ImageApproximationOptions o;
+    o.vertices = 300;
+    const auto r = imaging::approximateImage(img, o);
+    EXPECT_TRUE(core::checkMesh(r.mesh).ok()) << core::checkMesh(r.mesh).summary();
+    EXPECT_NEAR(double(r.mesh.vertexCount()), 300.0, 15.0);
+    double area = 0;
+    for (std::size_t t = 0; t < r.mesh.triangleCount(); ++t) area += 0.5 * r.mesh.doubleArea(t);
+    EXPECT_NEAR(area, 79.0 * 49.0, 1e-6);
+    EXPECT_GT(r.psnr, r.psnrBeforeImprove);
+    EXPECT_GT(r.ssim, 0.5);
+}
+
+TEST(ImageApproximation, BadInputThrows) {
+    const auto tiny = make(1, 1, 1, [](int, int, int) { return 0.0; });
+    imaging::ImageApproximationOptions o;
+    o.vertices = 3;
+    EXPECT_THROW(imaging::approximateImage(tiny, o), core::InputError);
+    const auto img = make(10, 10, 1, [](int, int, int) { return 0.0; });
+    o.vertices = 2;
+    EXPECT_THROW(imaging::approximateImage(img, o), core::InputError);
+    o.vertices = 101;
+    EXPECT_THROW(imaging::approximateImage(img, o), core::InputError);
+}
+
+TEST(PlanarDelaunay, BoundaryPointsAndTriangulation) {
+    const auto b = imaging::rectangleBoundaryPoints(30, 20, 5);
+    auto pts = b;
+    pts.push_back({10, 10});
+    pts.push_back({10, 10});  // duplicate, merged
+    const core::TriMesh m = imaging::delaunayTriangulation(pts, 30, 20);
+    EXPECT_EQ(m.vertexCount(), b.size() + 1);
+    EXPECT_TRUE(core::checkMesh(m).ok());
+    EXPECT_THROW(imaging::delaunayTriangulation({{0, 0}, {1, 1}}, 30, 20), core::InputError);
+    EXPECT_THROW(imaging::delaunayTriangulation({{0, 0}, {40, 1}, {3, 3}}, 30, 20), core::InputError);
+}

@@ -1,0 +1,202 @@
+/// \file cmd_image.cpp
+/// `riemesh image IN.png [-n N | --density P] ...`: triangulated image approximation
+/// (imaging/image_approximation.hpp). Writes an SVG (flat-shaded triangles, mean colour), a PNG
+/// rendering of the piecewise-linear result, a JSON report and optionally the mesh with its
+/// vertex colours (R, G, B or grey attributes on the 8-bit scale). Defaults: next to the input
+/// (or in --outdir) as STEM.svg, STEM.render.png, STEM.report.json. All outputs or none.
+
+#include "command.hpp"
+
+#include "riemesh/core/error.hpp"
+#include "riemesh/core/atomic_file.hpp"
+#include "riemesh/core/mesh_io.hpp"
+#include "riemesh/core/svg.hpp"
+#include "riemesh/imaging/image_approximation.hpp"
+#include "riemesh/imaging/image_io.hpp"
+#include "riemesh/imaging/render.hpp"
+
+#include <nlohmann/json.hpp>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace riemesh::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ImageCmdArgs {
+    std::string input, svg, render, mesh, report, outdir;
+    std::size_t vertices = 0;
+    double density = 2.0;
+    std::string metric = "hessian", fit = "l2";
+    double anisotropy = 8;
+    double insertFraction = 0.5;
+    int flipRounds = 4;
+    bool quiet = false;
+};
+
+double peakMemoryMB() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
+
+/// Fills in default output names: STEM.svg, STEM.render.png, STEM.report.json next to the input or in outdir.
+void defaultOutputs(ImageCmdArgs& a) {
+    const fs::path in(a.input);
+    const fs::path dir = a.outdir.empty() ? in.parent_path() : fs::path(a.outdir);
+    const std::string stem = in.stem().string();
+    if (a.svg.empty()) a.svg = (dir / (stem + ".svg")).string();
+    if (a.render.empty()) a.render = (dir / (stem + ".render.png")).string();
+    if (a.report.empty()) a.report = (dir / (stem + ".report.json")).string();
+    if (!a.outdir.empty() && !fs::is_directory(a.outdir))
+        throw core::InputError(a.outdir + ": --outdir is not an existing directory");
+    if (fs::path(a.svg).extension() != ".svg") throw UsageError("image: -o must name an .svg file, got '" + a.svg + "'");
+    if (fs::path(a.report).extension() != ".json") throw UsageError("image: --report must name a .json file");
+    const std::string ext = fs::path(a.render).extension().string();
+    if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".bmp" && ext != ".tif" && ext != ".tiff")
+        throw UsageError("image: --render must name a .png, .jpg, .bmp or .tif file, got '" + a.render + "'");
+    if (!a.mesh.empty()) core::meshFormatOf(a.mesh);
+}
+
+/// The mesh as written: attributes R, G, B (or grey), clamped to [0, 255].
+core::TriMesh outputMesh(const imaging::ImageApproximationResult& r) {
+    core::TriMesh m = r.mesh;
+    const int ch = r.channels;
+    for (std::size_t v = 0; v < m.vertexCount(); ++v) {
+        double* a = &m.attributes[v * std::size_t(ch)];
+        for (int k = 0; k < ch; ++k) a[k] = std::clamp(a[k], 0.0, 255.0);
+        if (ch == 3) std::swap(a[0], a[2]);
+    }
+    return m;
+}
+
+nlohmann::json reportOf(const ImageCmdArgs& a, const imaging::ImageApproximationResult& r, const cv::Mat& image,
+                        double readSeconds, double totalSeconds) {
+    const auto& t = r.timings;
+    return {
+        {"input", a.input}, {"width", image.cols}, {"height", image.rows}, {"channels", r.channels},
+        {"bitsPerSample", image.depth() == CV_16U ? 16 : 8},
+        {"vertices", r.mesh.vertexCount()}, {"triangles", r.mesh.triangleCount()},
+        {"sampledVertices", r.sampledVertices}, {"insertedVertices", r.insertedVertices}, {"flips", r.flips},
+        {"metric", {{"kind", a.metric}, {"maxAnisotropy", a.anisotropy}, {"meanAnisotropy", r.meanAnisotropy}}},
+        {"fit", a.fit}, {"psnrDb", r.psnr}, {"psnrBeforeImproveDb", r.psnrBeforeImprove}, {"ssim", r.ssim},
+        {"timingsSeconds", {{"read", readSeconds}, {"metric", t.metric}, {"sampling", t.sampling},
+                            {"triangulation", t.triangulation}, {"fit", t.fit}, {"improve", t.improve},
+                            {"render", t.render}, {"totalBeforeWrite", totalSeconds}}},
+        {"peakMemoryMB", peakMemoryMB()},
+        {"outputs", {{"svg", a.svg}, {"render", a.render}, {"mesh", a.mesh}, {"report", a.report}}},
+    };
+}
+
+/// Writes every output; on a failure removes the ones already written and rethrows.
+void writeAll(const ImageCmdArgs& a, const imaging::ImageApproximationResult& r, const nlohmann::json& report) {
+    std::vector<std::string> done;
+    try {
+        const core::TriMesh m = outputMesh(r);
+        core::SvgOptions so;
+        so.yUp = false;
+        so.stroke = "none";
+        so.marginPx = 0;
+        so.widthPx = std::max(r.rendering.cols, 200);
+        so.triangleFill = imaging::flatTriangleColours(r.mesh, r.mesh.attributes, r.channels);
+        core::writeSvg(a.svg, m, so);
+        done.push_back(a.svg);
+        imaging::writeImage(a.render, r.rendering);
+        done.push_back(a.render);
+        if (!a.mesh.empty()) {
+            core::writeMesh(a.mesh, m);
+            done.push_back(a.mesh);
+        }
+        core::writeFileAtomically(a.report, [&](std::ostream& out) { out << report.dump(2) << "\n"; });
+    } catch (...) {
+        std::error_code ec;
+        for (const std::string& f : done) fs::remove(f, ec);
+        throw;
+    }
+}
+
+void addOptions(CLI::App* cmd, ImageCmdArgs& a) {
+    cmd->add_option("input", a.input, "input image (png, jpg, tif, ...; 8/16-bit, grey/colour; alpha composited on white)")
+        ->required();
+    auto* n = cmd->add_option("-n,--vertices", a.vertices, "vertex budget");
+    cmd->add_option("--density", a.density, "vertex budget as a percentage of the pixels (default 2)")
+        ->check(CLI::Range(0.0, 100.0))
+        ->excludes(n);
+    cmd->add_option("--metric", a.metric, "hessian (default) | structure | gradient | curvature | euclidean");
+    cmd->add_option("--anisotropy", a.anisotropy, "ceiling on the metric's anisotropy ratio (1 = isotropic)")
+        ->check(CLI::Range(1.0, 1e6));
+    cmd->add_option("--fit", a.fit, "l2 (least squares, default) | interpolate");
+    cmd->add_option("--insert", a.insertFraction, "share of the budget added by error-driven insertion")
+        ->check(CLI::Range(0.0, 0.95));
+    cmd->add_option("--flip-rounds", a.flipRounds, "data-dependent flip rounds (0 = Delaunay connectivity)")
+        ->check(CLI::Range(0, 100));
+    cmd->add_option("-o,--svg", a.svg, "SVG output (default STEM.svg)");
+    cmd->add_option("--render", a.render, "rendering of the approximation (default STEM.render.png)");
+    cmd->add_option("--mesh", a.mesh, "mesh with vertex colours (.node, .vtk, .obj, .msh)");
+    cmd->add_option("--report", a.report, "JSON report (default STEM.report.json)");
+    cmd->add_option("--outdir", a.outdir, "directory for the default outputs (default: the input's directory)");
+    cmd->add_flag("-q,--quiet", a.quiet, "no progress on stderr");
+}
+
+}  // namespace
+
+void registerImage(CLI::App& app, const Context& ctx) {
+    auto a = std::make_shared<ImageCmdArgs>();
+    CLI::App* cmd = app.add_subcommand("image", "Approximate an image by a triangulation: SVG, PNG rendering, PSNR report");
+    addOptions(cmd, *a);
+    cmd->callback([a, &ctx]() {
+        const auto start = std::chrono::steady_clock::now();
+        auto seconds = [](auto t0) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+        if (a->fit != "l2" && a->fit != "interpolate") throw UsageError("image: --fit must be l2 or interpolate");
+        imaging::ImageApproximationOptions o;
+        o.metric.kind = imaging::imageMetricKindFromName(a->metric);
+        o.metric.budget.maxAnisotropy = a->anisotropy;
+        o.fit = a->fit == "l2" ? imaging::FitMethod::LeastSquares : imaging::FitMethod::Interpolate;
+        o.insertFraction = a->insertFraction;
+        o.flipRounds = a->flipRounds;
+        defaultOutputs(*a);
+        if (!a->quiet) o.progress = [](const std::string& s) { std::fprintf(stderr, "riemesh image: %s...\n", s.c_str()); };
+        cv::Mat image;
+        imaging::ImageValues values;
+        {
+            Stage s(ctx, "read " + a->input);
+            image = imaging::readImage(a->input);
+            imaging::ImageValuesOptions vo;
+            vo.what = a->input;
+            values = imaging::toImageValues(image, vo);
+        }
+        const double readSeconds = seconds(start);
+        const double n = a->vertices > 0 ? double(a->vertices) : std::round(a->density / 100.0 * double(values.pixelCount()));
+        if (n < 3 || n > double(values.pixelCount()))
+            throw core::InputError(a->input + ": vertex budget " + std::to_string(long(n)) + " must be between 3 and the pixel count " +
+                                   std::to_string(values.pixelCount()));
+        if (values.width < 2 || values.height < 2)
+            throw core::InputError(a->input + ": the image must be at least 2 x 2 pixels");
+        o.vertices = std::size_t(n);
+        imaging::ImageApproximationResult r;
+        {
+            Stage s(ctx, "approximate");
+            r = imaging::approximateImage(values, o);
+        }
+        nlohmann::json report = reportOf(*a, r, image, readSeconds, seconds(start));
+        {
+            Stage s(ctx, "write");
+            writeAll(*a, r, report);
+        }
+        std::printf("%s: %zu vertices, %zu triangles, %s metric, %s fit: PSNR %.2f dB, SSIM %.4f (%.2f s, %.0f MB) -> %s, %s, %s%s%s\n",
+                    a->input.c_str(), r.mesh.vertexCount(), r.mesh.triangleCount(), a->metric.c_str(), a->fit.c_str(),
+                    r.psnr, r.ssim, seconds(start), peakMemoryMB(), a->svg.c_str(), a->render.c_str(), a->report.c_str(),
+                    a->mesh.empty() ? "" : ", ", a->mesh.c_str());
+    });
+}
+
+}  // namespace riemesh::cli

@@ -1,0 +1,103 @@
+/// \file cmd_metric.cpp
+/// `riemesh metric IN.png --kind K -o metric.npy [--png glyphs.png]`: an image metric on the
+/// pixel grid (imaging/image_metric.hpp), written as an H x W x 3 `.npy` (m11, m12, m22; pixel
+/// [row i, col j] = node (x = j, y = i)), optionally drawn as ellipse glyphs over the image.
+
+#include "command.hpp"
+
+#include "riemesh/core/error.hpp"
+#include "riemesh/core/npy.hpp"
+#include "riemesh/imaging/image_io.hpp"
+#include "riemesh/imaging/image_metric.hpp"
+#include "riemesh/imaging/image_values.hpp"
+#include "riemesh/imaging/metric_picture.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace riemesh::cli {
+
+namespace {
+
+struct MetricCmdArgs {
+    std::string input, output, png, kind = "hessian";
+    double vertices = 0, density = 1.0;
+    imaging::ImageMetricOptions metric;
+    double anisotropy = 8;
+};
+
+void addMetricParams(CLI::App* cmd, MetricCmdArgs& a) {
+    auto& m = a.metric;
+    cmd->add_option("--sigma", m.hessian.sigmaPx, "Hessian: smoothing before differentiation, pixels");
+    cmd->add_option("--rho", m.hessian.rhoPx, "Hessian: smoothing of |H|, pixels");
+    cmd->add_option("--floor", m.hessian.floor, "Hessian: floor on |mu|, grey levels per pixel^2");
+    cmd->add_option("--lp", m.hessian.lpExponent, "Hessian: p of the L^p error the metric is optimal for");
+    cmd->add_option("--st-sigma", m.structure.sigmaPx, "structure: smoothing before differentiation, pixels");
+    cmd->add_option("--st-rho", m.structure.rhoPx, "structure: smoothing of the tensor, pixels");
+    cmd->add_option("--alpha", m.structure.alpha, "structure: anisotropy in [0, 1]")->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--epsilon", m.gradient.epsilon, "gradient: cost floor eps, grey levels per pixel");
+    cmd->add_option("--min-size", m.budget.minSizePx, "smallest unit-mesh edge, pixels");
+    cmd->add_option("--max-size", m.budget.maxSizePx, "largest unit-mesh edge, pixels");
+}
+
+}  // namespace
+
+void registerMetric(CLI::App& app, const Context& ctx) {
+    auto a = std::make_shared<MetricCmdArgs>();
+    CLI::App* cmd = app.add_subcommand("metric", "Compute an image metric (gradient, structure, hessian, curvature) as .npy");
+    cmd->add_option("input", a->input, "input image (any format OpenCV decodes; 8/16-bit, grey/colour, alpha)")->required();
+    cmd->add_option("--kind", a->kind, "gradient | structure | hessian | curvature | euclidean");
+    cmd->add_option("-o,--output", a->output, "output metric, H x W x 3 .npy (m11, m12, m22)")->required();
+    cmd->add_option("--png", a->png, "also draw the metric as ellipses over the image (PNG)");
+    cmd->add_option("-n,--vertices", a->vertices, "scale the metric to this vertex budget (overrides --density)");
+    cmd->add_option("--density", a->density, "vertex budget as a percentage of the pixels")->check(CLI::Range(0.0, 100.0));
+    cmd->add_option("--anisotropy", a->anisotropy, "ceiling on the anisotropy ratio sqrt(l2/l1)")->check(CLI::Range(1.0, 1e6));
+    addMetricParams(cmd, *a);
+    cmd->callback([a, &ctx]() {
+        if (std::filesystem::path(a->output).extension() != ".npy")
+            throw UsageError("metric: -o must name a .npy file, got '" + a->output + "'");
+        if (!a->png.empty() && std::filesystem::path(a->png).extension() != ".png")
+            throw UsageError("metric: --png must name a .png file, got '" + a->png + "'");
+        a->metric.kind = imaging::imageMetricKindFromName(a->kind);
+        a->metric.budget.maxAnisotropy = a->anisotropy;
+        cv::Mat image;
+        imaging::ImageValues values;
+        {
+            Stage s(ctx, "read " + a->input);
+            image = imaging::readImage(a->input);
+            imaging::ImageValuesOptions vo;
+            vo.what = a->input;
+            values = imaging::toImageValues(image, vo);
+        }
+        const double n = a->vertices > 0 ? a->vertices : a->density / 100.0 * double(values.pixelCount());
+        if (n < 3 || n > double(values.pixelCount()))
+            throw core::InputError(a->input + ": vertex budget " + std::to_string(n) + " must be between 3 and the pixel count " +
+                                   std::to_string(values.pixelCount()));
+        a->metric.budget.vertices = n;
+        imaging::ImageMetricResult r;
+        {
+            Stage s(ctx, "metric " + a->kind);
+            r = imaging::imageMetric(values, a->metric);
+        }
+        cv::Mat glyphs;
+        if (!a->png.empty()) glyphs = imaging::renderMetricGlyphs(r.metric, image);
+        {
+            Stage s(ctx, "write");
+            core::writeMetricNpy(a->output, r.metric);
+            try {
+                if (!glyphs.empty()) imaging::writeImage(a->png, glyphs);
+            } catch (...) {
+                std::filesystem::remove(a->output);  // no partial output set
+                throw;
+            }
+        }
+        std::printf("%s: %s metric, %d x %d nodes, scale %.4g, predicted %.0f vertices, mean anisotropy %.2f, max %.2f -> %s%s%s\n",
+                    a->input.c_str(), a->kind.c_str(), values.width, values.height, r.scale, r.predictedVertices,
+                    r.meanAnisotropy, r.metric.maxAnisotropy(), a->output.c_str(), a->png.empty() ? "" : ", ",
+                    a->png.c_str());
+    });
+}
+
+}  // namespace riemesh::cli
