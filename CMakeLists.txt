@@ -45,6 +45,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(fastmarch)
+add_subdirectory(refine)
 add_subdirectory(imaging)
 add_subdirectory(tools)
 

@@ -4,6 +4,7 @@ add_library(riemesh_fastmarch
   src/fast_marching.cpp
   src/geodesic_path.cpp
   src/path_relax.cpp
+  src/voronoi.cpp
 )
 add_library(riemesh::fastmarch ALIAS riemesh_fastmarch)
 target_include_directories(riemesh_fastmarch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -13,6 +13,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(fastmarch)
+add_subdirectory(refine)
 add_subdirectory(imaging)
 add_subdirectory(tools)
 if(RIEMESH_FUZZ)

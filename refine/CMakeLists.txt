@@ -1,0 +1,23 @@
+# riemesh::refine: farthest point sampling, triangulation of samples, refinement, Lloyd, optimisation.
+# CGAL stays private (exact predicates inside a few .cpp files); public headers use std/Eigen/core/fastmarch.
+add_library(riemesh_refine
+  src/farthest_point_sampling.cpp
+  src/dual_check.cpp
+  src/triangulation.cpp
+  src/mesh_topology.cpp
+  src/mesh_edit.cpp
+  src/smoothing.cpp
+  src/edge_flips.cpp
+  src/remeshing.cpp
+  src/angle_bounds.cpp
+  src/boundary_sampling.cpp
+  src/conforming_triangulation.cpp
+  src/domain_canvas.cpp
+  src/delaunay_refinement.cpp
+  src/geodesic_lloyd.cpp
+  src/domain_mesher.cpp
+  src/reference_mesher.cpp
+)
+add_library(riemesh::refine ALIAS riemesh_refine)
+target_include_directories(riemesh_refine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(riemesh_refine PUBLIC riemesh::core riemesh::fastmarch PRIVATE CGAL::CGAL riemesh::warnings)
