@@ -1,4 +1,5 @@
 add_subdirectory(cli)
+add_subdirectory(python)
 if(RIEMESH_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

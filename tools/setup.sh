@@ -9,6 +9,7 @@ RIEMESH_PACKAGES=(
   libeigen3-dev libboost-dev libcgal-dev libgmp-dev libmpfr-dev
   libopencv-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  pybind11-dev python3-numpy python3-dev
 )
 
 riemesh_install_packages() {

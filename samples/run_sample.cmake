@@ -1,0 +1,18 @@
+# ctest driver for one sample: runs COMMAND (a ;-list) in a fresh scratch directory SCRATCH and
+# fails unless it exits 0 and every file in OUTPUTS exists there and is non-empty.
+file(REMOVE_RECURSE ${SCRATCH})
+file(MAKE_DIRECTORY ${SCRATCH})
+execute_process(COMMAND ${COMMAND} WORKING_DIRECTORY ${SCRATCH} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "sample failed (exit ${rc}): ${COMMAND}")
+endif()
+foreach(f ${OUTPUTS})
+  if(NOT EXISTS ${SCRATCH}/${f})
+    message(FATAL_ERROR "sample did not write ${f}")
+  endif()
+  file(SIZE ${SCRATCH}/${f} n)
+  if(n EQUAL 0)
+    message(FATAL_ERROR "sample wrote an empty ${f}")
+  endif()
+  message(STATUS "${f}: ${n} bytes")
+endforeach()

@@ -1,0 +1,52 @@
+"""Tests of riemesh's imaging bindings: image round trip, image metrics, approximation."""
+import os
+import tempfile
+import unittest
+
+import numpy as np
+import riemesh
+
+
+class ImagingTest(unittest.TestCase):
+    def test_image_round_trip(self):
+        img = (np.arange(40 * 30 * 3) % 251).astype(np.uint8).reshape(40, 30, 3)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "x.png")
+            riemesh.write_image(path, img)
+            back = riemesh.read_image(path)
+            np.testing.assert_array_equal(back, img)
+            with self.assertRaisesRegex(ValueError, "nothing.png"):
+                riemesh.read_image(os.path.join(tmp, "nothing.png"))
+
+    def test_metric_of_an_edge(self):
+        y, x = np.mgrid[0:48, 0:48]
+        img = np.where(x + 0.3 * y > 30, 200, 40).astype(np.uint8)
+        m = riemesh.image_metric(img, kind="structure", vertices=100)
+        self.assertEqual(m.shape, (48, 48))
+        self.assertGreater(m.max_anisotropy(), 2.0)  # stretched along the edge
+        with self.assertRaises(ValueError):
+            riemesh.image_metric(img, kind="laplace")
+
+    @unittest.skipUnless(hasattr(riemesh, "approximate_image"), "image-approximation pipeline not in this build")
+    def test_approximation_of_an_edge(self):
+        y, x = np.mgrid[0:48, 0:48]
+        img = np.where(x + 0.3 * y > 30, 200, 40).astype(np.uint8)
+        r = riemesh.approximate_image(img, vertices=120)
+        self.assertEqual(r["rendering"].shape, img.shape)
+        self.assertLessEqual(len(r["vertices"]), 120)
+        self.assertGreater(r["psnr"], 20.0)
+        self.assertEqual(r["values"].shape, (len(r["vertices"]), 1))
+        with self.assertRaises(ValueError):
+            riemesh.approximate_image(img, vertices=2)
+
+    def test_render_field(self):
+        m = riemesh.Metric.constant(50, 60)
+        d, lab = riemesh.distance(m, [[10, 10], [40, 30]])
+        pic = riemesh.render_field(d, lab, points=[[10, 10], [40, 30]], long_side_px=120)
+        self.assertEqual(pic.dtype, np.uint8)
+        self.assertEqual(pic.shape[2], 3)
+        self.assertEqual(max(pic.shape[:2]), 120)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,71 @@
+"""Tests of riemesh's refine bindings: farthest point sampling, an end-to-end mesh, domain
+meshing, optimisation."""
+import os
+import unittest
+
+import numpy as np
+import riemesh
+
+SRC = os.environ.get("RIEMESH_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+def orient(v, t):
+    a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
+    return (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+
+
+class SamplingTest(unittest.TestCase):
+    def test_fps_eps_nonincreasing_and_covering(self):
+        m = riemesh.Metric.constant(64, 64)
+        r = riemesh.farthest_point_sampling(m, n=30)
+        self.assertEqual(r["points"].shape, (30, 2))
+        eps = r["eps"]
+        self.assertTrue((np.diff(eps[1:]) <= 1e-12).all())
+        self.assertAlmostEqual(float(r["distance"].max()), eps[-1], places=9)
+        self.assertTrue(r["stop"].startswith("point count"), r["stop"])
+        with self.assertRaises(ValueError):
+            riemesh.farthest_point_sampling(m, n=0)
+
+
+class MeshTest(unittest.TestCase):
+    def test_end_to_end_anisotropic_mesh(self):
+        n = 97
+        m = riemesh.Metric.from_sizes(n, n, 0.3, 0.1, 0.5, origin=(0, 0), spacing=1.0 / (n - 1))
+        mesh = riemesh.triangulate(m, n=60)
+        v, t = mesh
+        self.assertTrue(mesh.info["valid"], mesh.info)
+        self.assertEqual(v.shape[1], 2)
+        self.assertEqual(t.shape[1], 3)
+        self.assertTrue((orient(v, t) > 0).all())
+        # covers the unit square exactly
+        self.assertAlmostEqual(0.5 * orient(v, t).sum(), 1.0, places=9)
+        self.assertEqual(mesh.info["euler_characteristic"], 1)
+        q = riemesh.quality(v, t, m)
+        self.assertGreater(q["summary"]["q"]["mean"], 0.6)
+
+    @unittest.skipUnless(hasattr(riemesh, "mesh_domain"), "domain meshing not in this build")
+    def test_mesh_domain(self):
+        d = riemesh.read_poly(os.path.join(SRC, "samples", "square_hole.poly"))
+        mesh = riemesh.mesh_domain(d, min_angle_deg=25.0)
+        v, t = mesh
+        self.assertEqual(mesh.info["stop"], "quality reached")
+        self.assertTrue((orient(v, t) > 0).all())
+        self.assertAlmostEqual(0.5 * orient(v, t).sum(), d.area, delta=1e-9 * d.area)
+        q = riemesh.quality(v, t)
+        exempt = mesh.info["exempt_triangles"]
+        self.assertGreaterEqual(np.sort(q["min_angle_deg"])[exempt], 25.0 - 1e-6)
+
+    @unittest.skipUnless(hasattr(riemesh, "smooth"), "mesh optimisation not in this build")
+    def test_smoothing_does_not_lower_mean_quality(self):
+        m = riemesh.Metric.constant(65, 65)
+        v, t = riemesh.triangulate(m, n=40)
+        q0 = riemesh.quality(v, t)["summary"]["q"]["mean"]
+        s = riemesh.smooth(v, t, iterations=5)
+        e = s.info["energies"]
+        self.assertLessEqual(e[-1], e[0] + 1e-12)
+        self.assertTrue((orient(s.vertices, s.triangles) > 0).all())
+        self.assertGreaterEqual(riemesh.quality(s.vertices, s.triangles)["summary"]["q"]["mean"], q0 - 1e-9)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,258 @@
+/// \file bind_refine.cpp
+/// Bindings of riemesh::refine: farthest point sampling, farthest point triangulation, domain
+/// meshing (anisotropic Delaunay refinement), mesh optimisation (smoothing, edge flips).
+#include "arrays.hpp"
+
+#include "riemesh/core/domain.hpp"
+#include "riemesh/refine/farthest_point_sampling.hpp"
+#include "riemesh/refine/triangulation.hpp"
+
+// Domain meshing and optimisation are bound when their headers are in the tree.
+#if __has_include("riemesh/refine/delaunay_refinement.hpp") && __has_include("riemesh/refine/domain_canvas.hpp")
+#include "riemesh/refine/delaunay_refinement.hpp"
+#include "riemesh/refine/domain_canvas.hpp"
+#define RIEMESH_PY_DOMAIN 1
+#endif
+#if __has_include("riemesh/refine/smoothing.hpp") && __has_include("riemesh/refine/edge_flips.hpp")
+#include "riemesh/refine/edge_flips.hpp"
+#include "riemesh/refine/smoothing.hpp"
+#define RIEMESH_PY_OPTIMIZE 1
+#endif
+
+#include <pybind11/stl.h>
+
+#include <limits>
+
+namespace riemesh::python {
+
+using namespace riemesh::refine;
+using core::MetricField;
+
+namespace {
+
+/// A mesh handed to Python: vertices (N, 2), triangles (M, 3) and a dict of run figures.
+/// Unpacks as `vertices, triangles = result`.
+struct PyMesh {
+    py::object vertices, triangles, markers;
+    py::dict info;
+};
+
+PyMesh toPyMesh(core::TriMesh&& mesh, py::dict info) {
+    PyMesh r;
+    const py::ssize_t nv = py::ssize_t(mesh.vertices.size());
+    r.vertices = adoptPoints(std::move(mesh.vertices));
+    r.triangles = adoptTriangles(std::move(mesh.triangles));
+    if (mesh.vertexMarkers.size() == std::size_t(nv))
+        r.markers = adoptVector(std::move(mesh.vertexMarkers), {nv});
+    else
+        r.markers = py::none();
+    r.info = std::move(info);
+    return r;
+}
+
+FarthestPointOptions samplingOptions(std::size_t n, const py::object& targetEps, const py::object& initial,
+                                     const std::string& stencil) {
+    FarthestPointOptions o;
+    o.maxPoints = n;
+    if (!targetEps.is_none()) o.targetEps = targetEps.cast<double>();
+    if (!initial.is_none()) o.initialPoints = toPoints(initial, "initial_points");
+    require(stencil == "adaptive" || stencil == "eight", "stencil: expected 'adaptive' or 'eight', got '" + stencil + "'");
+    o.marching.stencil = stencil == "adaptive" ? fastmarch::StencilKind::Adaptive : fastmarch::StencilKind::EightNeighbour;
+    return o;
+}
+
+py::dict samplingDict(FarthestPointResult&& r) {
+    py::dict d;
+    const py::ssize_t n = py::ssize_t(r.eps.size());
+    d["points"] = adoptPoints(std::move(r.points));
+    d["eps"] = adoptVector(std::move(r.eps), {n});
+    d["distance"] = adoptGrid(std::move(r.field.distance));
+    d["labels"] = adoptGrid(std::move(r.field.labels));
+    d["stop"] = std::string(toString(r.stop));
+    d["nodes_touched"] = r.nodesTouched;
+    return d;
+}
+
+#ifdef RIEMESH_PY_OPTIMIZE
+SmoothingMethod smoothingMethodOf(const std::string& s) {
+    if (s == "odt") return SmoothingMethod::Odt;
+    if (s == "cpt") return SmoothingMethod::Cpt;
+    throw py::value_error("method: expected 'odt' or 'cpt', got '" + s + "'");
+}
+#endif
+
+}  // namespace
+
+void bindRefine(py::module_& m) {
+    py::class_<PyMesh>(m, "Mesh", R"doc(A triangle mesh result; unpacks as `vertices, triangles = mesh`.
+
+vertices (N, 2) float64 physical positions; triangles (M, 3) int32 counter-clockwise vertex
+indices; markers (N,) int32 boundary markers or None; info: dict of run figures.)doc")
+        .def_readonly("vertices", &PyMesh::vertices)
+        .def_readonly("triangles", &PyMesh::triangles)
+        .def_readonly("markers", &PyMesh::markers)
+        .def_readonly("info", &PyMesh::info)
+        .def("__iter__", [](const PyMesh& r) { return py::make_tuple(r.vertices, r.triangles).attr("__iter__")(); })
+        .def("__len__", [](const PyMesh&) { return 2; });
+
+    m.def(
+        "farthest_point_sampling",
+        [](const MetricField& metric, std::size_t n, const py::object& targetEps, const py::object& initial,
+           const py::object& mask, const std::string& stencil) {
+            const FarthestPointOptions o = samplingOptions(n, targetEps, initial, stencil);
+            core::Grid2<std::uint8_t> mk;
+            const bool hasMask = toMask(mask, metric.geometry(), mk);
+            FarthestPointResult r;
+            {
+                py::gil_scoped_release nogil;
+                r = farthestPointSampling(metric, o, hasMask ? &mk : nullptr);
+            }
+            return samplingDict(std::move(r));
+        },
+        py::arg("metric"), py::arg("n") = 100, py::arg("target_eps") = py::none(), py::arg("initial_points") = py::none(),
+        py::arg("mask") = py::none(), py::arg("stencil") = "adaptive",
+        R"doc(farthest_point_sampling(metric, n=100, target_eps=None, initial_points=None, mask=None, stencil='adaptive') -> dict
+
+Farthest point sampling on the metric's grid: start from initial_points (K, 2) (or the inside
+node nearest the grid centre), then repeatedly insert the node farthest from the sample (local
+fast-marching updates). Stops at n points (0 = no limit) or once the covering radius <= target_eps
+(metric length units). Returns dict: points (N, 2) physical in insertion order (label k =
+points[k]); eps (N,) covering radius after each insertion; distance (H, W), labels (H, W) of the
+final sample; stop ('point count', ...); nodes_touched. Releases the GIL.)doc");
+
+    m.def(
+        "triangulate",
+        [](const MetricField& metric, std::size_t n, const py::object& targetEps, const py::object& initial,
+           const py::object& mask, const py::object& coverRectangle, const std::string& stencil) {
+            const FarthestPointOptions o = samplingOptions(n, targetEps, initial, stencil);
+            core::Grid2<std::uint8_t> mk;
+            const bool hasMask = toMask(mask, metric.geometry(), mk);
+            TriangulationOptions t;
+            t.coverRectangle = coverRectangle.is_none() ? !hasMask : coverRectangle.cast<bool>();
+            SampleMeshResult r;
+            {
+                py::gil_scoped_release nogil;
+                r = sampleAndTriangulate(metric, o, t, hasMask ? &mk : nullptr);
+            }
+            const TriangulationResult& tr = r.triangulation;
+            py::dict info;
+            info["valid"] = tr.valid();
+            info["stop"] = std::string(toString(tr.stop));
+            info["input_points"] = tr.inputPoints;
+            info["points_added"] = tr.pointsAdded;
+            info["dropped_points"] = tr.droppedPoints;
+            info["rounds"] = tr.rounds;
+            info["euler_characteristic"] = tr.eulerCharacteristic;
+            info["boundary_loops"] = tr.boundaryLoops;
+            info["remaining_defects"] = tr.finalDefects.total();
+            info["sampling_eps"] = r.sampling.eps.empty() ? std::numeric_limits<double>::infinity() : r.sampling.eps.back();
+            return toPyMesh(std::move(r.triangulation.mesh), info);
+        },
+        py::arg("metric"), py::arg("n") = 100, py::arg("target_eps") = py::none(), py::arg("initial_points") = py::none(),
+        py::arg("mask") = py::none(), py::arg("cover_rectangle") = py::none(), py::arg("stencil") = "adaptive",
+        R"doc(triangulate(metric, n=100, target_eps=None, initial_points=None, mask=None, cover_rectangle=None, stencil='adaptive') -> Mesh
+
+Farthest point triangulation: farthest point sampling (as farthest_point_sampling) then the
+straight-line dual of the Riemannian Voronoi diagram (one triangle per triple point), with points
+inserted until it is a valid triangulation. cover_rectangle (default: True without a mask) puts
+the grid corners and side points in the sample so the mesh covers the whole rectangle.
+Returns Mesh: vertices (N, 2), triangles (M, 3) counter-clockwise; info: valid, stop,
+points_added, euler_characteristic, boundary_loops, remaining_defects, sampling_eps.)doc");
+
+#ifdef RIEMESH_PY_DOMAIN
+    m.def(
+        "mesh_domain",
+        [](const core::Domain& domain, const MetricField* metric, double minAngleDeg, double maxCircumradius,
+           std::size_t maxPoints, double canvasSpacing, double targetEdge) {
+            RefinementOptions o;
+            o.maxRadiusEdge = radiusEdgeForMinAngle(minAngleDeg);
+            o.maxCircumradius = maxCircumradius;
+            o.maxPoints = maxPoints;
+            CanvasOptions c;
+            c.spacing = canvasSpacing;
+            c.targetEdge = targetEdge;
+            RefinementResult r;
+            {
+                py::gil_scoped_release nogil;
+                const DomainCanvas canvas = makeDomainCanvas(domain, metric, c);
+                r = refineDomain(domain, canvas, o);
+            }
+            py::dict info;
+            info["stop"] = std::string(toString(r.stop));
+            info["rounds"] = r.stats.rounds;
+            info["boundary_splits"] = r.stats.boundarySplits;
+            info["triple_points"] = r.stats.triplePoints;
+            info["exempt_triangles"] = r.stats.exemptTriangles;
+            return toPyMesh(std::move(r.mesh), info);
+        },
+        py::arg("domain"), py::arg("metric") = nullptr, py::arg("min_angle_deg") = 20.7,
+        py::arg("max_circumradius") = std::numeric_limits<double>::infinity(), py::arg("max_points") = 5'000'000,
+        py::arg("canvas_spacing") = 0.0, py::arg("target_edge") = 0.0,
+        R"doc(mesh_domain(domain, metric=None, min_angle_deg=20.7, max_circumradius=inf, max_points=5000000,
+            canvas_spacing=0.0, target_edge=0.0) -> Mesh
+
+Ruppert-style anisotropic Delaunay refinement of a Domain (read_poly) on a fast-marching canvas.
+metric (None = Euclidean) must cover the domain's bounding box. min_angle_deg: Euclidean minimum
+angle bound (degrees, <= 34; metric radius-edge ratio 1 / (2 sin theta)); max_circumradius: size
+bound in metric length units; canvas_spacing: physical node spacing of the canvas (0 = automatic);
+target_edge: target edge in metric units for the automatic spacing. Returns Mesh (vertices,
+triangles, markers) with info: stop ('quality reached', ...), rounds, boundary_splits,
+triple_points, exempt_triangles (next to small input angles).)doc");
+
+#endif
+#ifdef RIEMESH_PY_OPTIMIZE
+    m.def(
+        "smooth",
+        [](const py::object& vertices, const py::object& triangles, const MetricField* metric, const std::string& method,
+           int iterations, bool flips) {
+            core::TriMesh mesh = toMesh(vertices, triangles);
+            SmoothingOptions o;
+            o.method = smoothingMethodOf(method);
+            o.maxIterations = iterations;
+            o.flips = flips;
+            SmoothingResult r;
+            {
+                py::gil_scoped_release nogil;
+                r = smoothMesh(mesh, metric, o);
+            }
+            py::dict info;
+            info["stop"] = std::string(toString(r.stop));
+            info["iterations"] = r.iterations;
+            info["energies"] = r.energies;
+            info["moves"] = r.moves;
+            info["flips"] = r.flips;
+            return toPyMesh(std::move(mesh), info);
+        },
+        py::arg("vertices"), py::arg("triangles"), py::arg("metric") = nullptr, py::arg("method") = "odt",
+        py::arg("iterations") = 10, py::arg("flips") = true,
+        R"doc(smooth(vertices (N, 2), triangles (M, 3), metric=None, method='odt', iterations=10, flips=True) -> Mesh
+
+ODT (area-weighted circumcentres) or CPT (centroids) smoothing in the metric; boundary vertices
+slide along their boundary curve, corners stay. info: stop, iterations, energies (per sweep),
+moves, flips.)doc");
+
+    m.def(
+        "flip_edges",
+        [](const py::object& vertices, const py::object& triangles, const MetricField* metric, const std::string& crit) {
+            core::TriMesh mesh = toMesh(vertices, triangles);
+            FlipOptions o;
+            require(crit == "delaunay" || crit == "valence", "criterion: expected 'delaunay' or 'valence', got '" + crit + "'");
+            o.criterion = crit == "delaunay" ? FlipCriterion::MetricDelaunay : FlipCriterion::Valence;
+            FlipResult r;
+            {
+                py::gil_scoped_release nogil;
+                r = flipEdges(mesh, metric, o);
+            }
+            py::dict info;
+            info["stop"] = std::string(toString(r.stop));
+            info["flips"] = r.flips;
+            info["sweeps"] = r.sweeps;
+            return toPyMesh(std::move(mesh), info);
+        },
+        py::arg("vertices"), py::arg("triangles"), py::arg("metric") = nullptr, py::arg("criterion") = "delaunay",
+        "flip_edges(vertices (N, 2), triangles (M, 3), metric=None, criterion='delaunay'|'valence') -> Mesh: edge "
+        "flips to the metric Delaunay property or to equalise valences; boundary edges never flip.");
+#endif
+}
+
+}  // namespace riemesh::python
