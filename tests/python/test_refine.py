@@ -46,7 +46,7 @@ class MeshTest(unittest.TestCase):
     @unittest.skipUnless(hasattr(riemesh, "mesh_domain"), "domain meshing not in this build")
     def test_mesh_domain(self):
         d = riemesh.read_poly(os.path.join(SRC, "samples", "square_hole.poly"))
-        mesh = riemesh.mesh_domain(d, min_angle_deg=25.0)
+        mesh = riemesh.mesh_domain(d, min_angle_deg=25.0, target_edge=0.5, lloyd_iterations=2)
         v, t = mesh
         self.assertEqual(mesh.info["stop"], "quality reached")
         self.assertTrue((orient(v, t) > 0).all())

@@ -8,9 +8,8 @@
 #include "riemesh/refine/triangulation.hpp"
 
 // Domain meshing and optimisation are bound when their headers are in the tree.
-#if __has_include("riemesh/refine/delaunay_refinement.hpp") && __has_include("riemesh/refine/domain_canvas.hpp")
-#include "riemesh/refine/delaunay_refinement.hpp"
-#include "riemesh/refine/domain_canvas.hpp"
+#if __has_include("riemesh/refine/domain_mesher.hpp")
+#include "riemesh/refine/domain_mesher.hpp"
 #define RIEMESH_PY_DOMAIN 1
 #endif
 #if __has_include("riemesh/refine/smoothing.hpp") && __has_include("riemesh/refine/edge_flips.hpp")
@@ -162,43 +161,52 @@ points_added, euler_characteristic, boundary_loops, remaining_defects, sampling_
 #ifdef RIEMESH_PY_DOMAIN
     m.def(
         "mesh_domain",
-        [](const core::Domain& domain, const MetricField* metric, double minAngleDeg, double maxCircumradius,
-           std::size_t maxPoints, double canvasSpacing, double targetEdge) {
-            RefinementOptions o;
-            o.maxRadiusEdge = radiusEdgeForMinAngle(minAngleDeg);
-            o.maxCircumradius = maxCircumradius;
+        [](const core::Domain& domain, const MetricField* metric, double minAngleDeg, double targetEdge,
+           double sizeFactor, int lloydIterations, std::size_t maxPoints, double canvasSpacing) {
+            DomainMeshOptions o;
+            o.minAngleDeg = minAngleDeg;
+            o.targetEdge = targetEdge;
+            o.sizeFactor = sizeFactor;
+            o.lloydIterations = lloydIterations;
             o.maxPoints = maxPoints;
-            CanvasOptions c;
-            c.spacing = canvasSpacing;
-            c.targetEdge = targetEdge;
-            RefinementResult r;
+            o.canvas.spacing = canvasSpacing;
+            DomainMeshResult r;
             {
                 py::gil_scoped_release nogil;
-                const DomainCanvas canvas = makeDomainCanvas(domain, metric, c);
-                r = refineDomain(domain, canvas, o);
+                r = meshDomain(domain, metric, o);
             }
             py::dict info;
             info["stop"] = std::string(toString(r.stop));
-            info["rounds"] = r.stats.rounds;
-            info["boundary_splits"] = r.stats.boundarySplits;
-            info["triple_points"] = r.stats.triplePoints;
-            info["exempt_triangles"] = r.stats.exemptTriangles;
+            std::size_t exempt = 0;
+            for (char c : r.nearSmallAngle) exempt += c ? 1 : 0;
+            info["exempt_triangles"] = exempt;
+            info["rounds"] = r.refinement.rounds + r.rerefinement.rounds;
+            info["boundary_splits"] = r.refinement.boundarySplits + r.rerefinement.boundarySplits;
+            info["lloyd_iterations"] = r.lloyd.iterations;
+            info["lloyd_energy"] = r.lloyd.energy;
+            info["max_radius_edge"] = r.maxRadiusEdge;
+            info["max_circumradius"] = r.maxCircumradius;
+            info["canvas_shape"] = py::make_tuple(r.canvas.height, r.canvas.width);
+            info["seconds"] = r.seconds.total;
             return toPyMesh(std::move(r.mesh), info);
         },
-        py::arg("domain"), py::arg("metric") = nullptr, py::arg("min_angle_deg") = 20.7,
-        py::arg("max_circumradius") = std::numeric_limits<double>::infinity(), py::arg("max_points") = 5'000'000,
-        py::arg("canvas_spacing") = 0.0, py::arg("target_edge") = 0.0,
-        R"doc(mesh_domain(domain, metric=None, min_angle_deg=20.7, max_circumradius=inf, max_points=5000000,
-            canvas_spacing=0.0, target_edge=0.0) -> Mesh
+        py::arg("domain"), py::arg("metric") = nullptr, py::arg("min_angle_deg") = 20.7, py::arg("target_edge") = 0.0,
+        py::arg("size_factor") = DomainMeshOptions{}.sizeFactor, py::arg("lloyd_iterations") = 0,
+        py::arg("max_points") = DomainMeshOptions{}.maxPoints,
+        py::arg("canvas_spacing") = 0.0,
+        R"doc(mesh_domain(domain, metric=None, min_angle_deg=20.7, target_edge=0.0, size_factor=<C++ default>,
+            lloyd_iterations=0, max_points=<C++ default>, canvas_spacing=0.0) -> Mesh
 
-Ruppert-style anisotropic Delaunay refinement of a Domain (read_poly) on a fast-marching canvas.
-metric (None = Euclidean) must cover the domain's bounding box. min_angle_deg: Euclidean minimum
-angle bound (degrees, <= 34; metric radius-edge ratio 1 / (2 sin theta)); max_circumradius: size
-bound in metric length units; canvas_spacing: physical node spacing of the canvas (0 = automatic);
-target_edge: target edge in metric units for the automatic spacing. Returns Mesh (vertices,
-triangles, markers) with info: stop ('quality reached', ...), rounds, boundary_splits,
-triple_points, exempt_triangles (next to small input angles).)doc");
-
+The domain-meshing pipeline (refine/domain_mesher.hpp): canvas, Ruppert-style anisotropic
+Delaunay refinement, optional geodesic Lloyd, refinement again, exact conforming triangulation.
+domain: Domain (read_poly); metric: None = Euclidean, else it must cover the domain's bounding box.
+min_angle_deg: minimum angle bound in the metric (degrees, <= 34); target_edge: wanted edge length
+in metric units (0 = quality only; circumradius bound size_factor * L / sqrt 3, the default
+size_factor is DomainMeshOptions' own); canvas_spacing:
+physical node spacing of the canvas (0 = automatic). Returns Mesh (vertices, triangles, markers);
+info: stop ('quality reached', ...), exempt_triangles (next to small input angles), rounds,
+boundary_splits, lloyd_iterations, lloyd_energy, max_radius_edge, max_circumradius, canvas_shape,
+seconds. ValueError for a bad domain/metric, min angle > 34, or an exhausted point budget.)doc");
 #endif
 #ifdef RIEMESH_PY_OPTIMIZE
     m.def(
