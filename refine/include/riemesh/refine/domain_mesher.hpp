@@ -1,0 +1,87 @@
+#pragma once
+/// \file domain_mesher.hpp
+/// The planar domain meshing pipeline (issue 5): a `.poly` domain and an optional metric in,
+/// an exactly conforming quality mesh out.
+///
+/// 1. Canvas (domain_canvas.hpp): a grid over the domain with the metric sampled on it.
+/// 2. Ruppert-style refinement on the canvas (delaunay_refinement.hpp) to the radius-edge bound
+///    rho* (or min angle) and the size bound.
+/// 3. Optional geodesic Lloyd (geodesic_lloyd.hpp): corners and the protecting points of
+///    small angles stay, boundary points slide along their segment.
+/// 4. After Lloyd, refinement runs again from the moved points, so the bounds of step 2 hold
+///    for the output too (Lloyd may stretch a few triangles; usually few points are added).
+/// 5. The output: the conforming constrained Delaunay triangulation of the final points
+///    (conforming_triangulation.hpp), unreferenced points removed.
+///
+/// Size: `targetEdge` L is the wanted edge length in metric units (1 for a unit mesh). The
+/// refinement's circumradius bound is U* = sizeFactor x L / sqrt(3) (the circumradius of an
+/// equilateral triangle of side L, times a slack: Ruppert splits any triangle above U*, which
+/// leaves edges mostly below L). With calibrateSize the slack is corrected once from the
+/// triangle count against the ideal count T* = metric area / (sqrt(3)/4 L^2), which centres
+/// the edge lengths after Lloyd on about L.
+///
+/// Errors (core::InputError, nothing returned): a bad domain or metric, a metric that does not
+/// cover the domain, a size <= 0, a min angle above 34 degrees (refinement would not
+/// terminate), and a run that reaches the point budget ("... point budget of N points ...").
+
+#include "riemesh/core/domain.hpp"
+#include "riemesh/core/metric_field.hpp"
+#include "riemesh/core/trimesh.hpp"
+#include "riemesh/refine/delaunay_refinement.hpp"
+#include "riemesh/refine/domain_canvas.hpp"
+#include "riemesh/refine/geodesic_lloyd.hpp"
+
+#include <cstddef>
+#include <functional>
+#include <numbers>
+#include <string>
+#include <vector>
+
+namespace riemesh::refine {
+
+struct DomainMeshOptions {
+    /// Minimum angle in degrees (> 0 overrides maxRadiusEdge by rho* = 1 / (2 sin theta)); <= 34.
+    double minAngleDeg = 0;
+    /// rho*: circumradius / shortest edge bound, metric (used when minAngleDeg is 0).
+    double maxRadiusEdge = std::numbers::sqrt2;
+    /// Target edge length L in metric units; 0 = no size bound (quality only).
+    double targetEdge = 0;
+    /// U* = sizeFactor x L / sqrt(3) (see the file comment); unitless, > 0.
+    double sizeFactor = 1.4;
+    /// With a size: after a first refinement, rescale sizeFactor once by sqrt(T / T*) (T the
+    /// triangle count, T* = metric area / (sqrt(3)/4 L^2) the count of an ideal unit mesh),
+    /// clamped to [1.1, 2], and refine again, so the density matches L whatever the metric.
+    bool calibrateSize = true;
+    int lloydIterations = 0;              ///< geodesic Lloyd iterations after refinement (0 = none)
+    std::size_t maxPoints = 5'000'000;    ///< point budget of each refinement (points)
+    CanvasOptions canvas;                 ///< canvas resolution (automatic by default)
+    BoundarySamplingOptions boundary;     ///< small-angle protection
+    /// Called after each refinement round and Lloyd iteration: (stage, round or iteration, points).
+    std::function<void(const std::string&, int, std::size_t)> progress;
+};
+
+/// Wall-clock seconds of each stage.
+struct DomainMeshTimings {
+    double canvas = 0, refine = 0, lloyd = 0, rerefine = 0, total = 0;
+};
+
+struct DomainMeshResult {
+    core::TriMesh mesh;                  ///< conforming, CCW, inside the domain
+    std::vector<char> nearSmallAngle;    ///< per triangle: next to a small input angle (exempt from the bounds)
+    RefinementStop stop = RefinementStop::NotStarted;  ///< of the last refinement
+    RefinementStats refinement;          ///< first refinement
+    RefinementStats rerefinement;        ///< refinement after Lloyd (zero without Lloyd)
+    LloydResult lloyd;                   ///< Lloyd history (empty without Lloyd)
+    core::GridGeometry canvas;           ///< the canvas grid used
+    double maxRadiusEdge = 0;            ///< the rho* used
+    double maxCircumradius = 0;          ///< the U* used (+inf without size)
+    double idealTriangles = 0;           ///< T* (0 without size)
+    std::size_t canvasBytes = 0;         ///< canvas and marcher memory, bytes
+    DomainMeshTimings seconds;
+};
+
+/// Runs the pipeline. `metric` nullptr = Euclidean.
+DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField* metric,
+                            const DomainMeshOptions& options = {});
+
+}  // namespace riemesh::refine

@@ -1,0 +1,99 @@
+#pragma once
+/// \file geodesic_lloyd.hpp
+/// Geodesic Lloyd iterations: centroidal Riemannian Voronoi tessellations (DESIGN.md 2.5).
+///
+/// Energy E = sum_i integral over V_i of d_M(x_i, y)^2 dA_M(y), evaluated on the canvas from
+/// one multi-source fast marching: E = sum over inside nodes y of U(y)^2 sqrt(det M(y)) h^2
+/// (h = canvas spacing; dA_M is the Riemannian area element, so cells of equal metric size
+/// are optimal, as a unit mesh wants). The Voronoi cells V_i are the fast-marching labels.
+///
+/// One iteration (step()):
+/// 1. For each cell, the *geodesic centre* is approximated in the tangent plane: minimising
+///    sum over y in V_i of w(y) (y - x)^T M(y) (y - x) gives
+///    x* = (sum w M(y))^{-1} sum w M(y) y (the metric-weighted centroid; for a constant metric
+///    the centroid of the cell, where d_M(x, y)^2 = (y - x)^T M (y - x) exactly).
+/// 2. Constraints: Corner points (and `fixed` points, e.g. protecting points of small angles)
+///    stay; Segment points minimise the same quadratic along their segment, clamped between
+///    the midpoints to their neighbours on that segment, so the order along the boundary is
+///    kept; interior points whose target leaves the domain keep their place.
+/// 3. Line search: with the move x -> x + alpha (x* - x), alpha = 1, 1/2, 1/4, ...
+///    (`maxBacktracks` halvings), fast-march the moved sites and accept the first alpha whose
+///    energy does not exceed the current one. If none does, the sites stay and the run stops
+///    (NoDescent). Hence the recorded energies never increase.
+/// Stops: Converged (relative decrease below `relativeTolerance`), MaxIterations, NoDescent.
+
+#include "riemesh/core/domain.hpp"
+#include "riemesh/refine/boundary_sampling.hpp"
+#include "riemesh/refine/domain_canvas.hpp"
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+namespace riemesh::refine {
+
+/// Why Lloyd stopped.
+enum class LloydStop {
+    NotStarted,     ///< init() not called
+    Running,        ///< no criterion holds yet
+    Converged,      ///< relative energy decrease below the tolerance
+    MaxIterations,  ///< the iteration budget ran out
+    NoDescent,      ///< no step length decreased the energy
+};
+
+/// Name of a stop reason ("converged", ...).
+const char* toString(LloydStop s);
+
+struct LloydOptions {
+    int maxIterations = 10;             ///< iteration budget (iterations)
+    double relativeTolerance = 1e-4;    ///< converged when (E_old - E_new) <= this x E_old (unitless)
+    int maxBacktracks = 4;              ///< step halvings per iteration
+};
+
+struct LloydResult {
+    std::vector<MeshPoint> points;   ///< the moved points (same order and kinds as the input)
+    std::vector<double> energy;      ///< energy[0] at the start, then after each accepted iteration (metric length^4)
+    std::vector<double> stepLength;  ///< alpha accepted at each iteration
+    LloydStop stop = LloydStop::NotStarted;
+    int iterations = 0;              ///< iterations run (accepted or not)
+};
+
+/// Step-wise geodesic Lloyd.
+class GeodesicLloyd {
+public:
+    /// `domain` and `canvas` must outlive the object. `fixed` (empty or one flag per point)
+    /// pins points in addition to the corners. Throws InputError for bad options or a point
+    /// outside the canvas mask.
+    GeodesicLloyd(const core::Domain& domain, const DomainCanvas& canvas, std::vector<MeshPoint> points,
+                  LloydOptions options = {}, std::vector<char> fixed = {});
+    ~GeodesicLloyd();
+    GeodesicLloyd(GeodesicLloyd&&) noexcept;
+    GeodesicLloyd& operator=(GeodesicLloyd&&) noexcept;
+
+    /// Back to the input points; computes the starting energy.
+    void init();
+    /// One iteration; false (nothing done) when done().
+    bool step();
+    bool done() const;
+    /// init() if needed, then step() until done().
+    LloydStop run();
+
+    LloydStop stopReason() const;
+    const std::vector<MeshPoint>& points() const;
+    /// Energy history (see LloydResult::energy).
+    const std::vector<double>& energy() const;
+    LloydResult result() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+/// One-shot geodesic Lloyd.
+LloydResult geodesicLloyd(const core::Domain& domain, const DomainCanvas& canvas, const std::vector<MeshPoint>& points,
+                          const LloydOptions& options = {}, const std::vector<char>& fixed = {});
+
+/// Energy of a point set on the canvas (see the file comment), metric length^4.
+double lloydEnergy(const DomainCanvas& canvas, const std::vector<MeshPoint>& points);
+
+}  // namespace riemesh::refine

@@ -1,0 +1,129 @@
+#include "riemesh/refine/domain_mesher.hpp"
+
+#include "riemesh/core/error.hpp"
+#include "riemesh/refine/conforming_triangulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace riemesh::refine {
+
+using core::InputError;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+RefinementOptions refinementOptions(const DomainMeshOptions& o) {
+    if (o.minAngleDeg < 0 || !std::isfinite(o.minAngleDeg))
+        throw InputError("min angle must be in (0, " + std::to_string(int(kMaxMinAngleDeg)) + "] degrees");
+    if (o.minAngleDeg > kMaxMinAngleDeg)
+        throw InputError("a min angle of " + std::to_string(o.minAngleDeg) + " degrees cannot be reached: Delaunay " +
+                         "refinement terminates only up to about " + std::to_string(int(kMaxMinAngleDeg)) +
+                         " degrees (guaranteed up to 20.7)");
+    if (o.targetEdge < 0 || !std::isfinite(o.targetEdge) || (o.targetEdge == 0 && std::signbit(o.targetEdge)))
+        throw InputError("size must be positive, got " + std::to_string(o.targetEdge));
+    if (!(o.sizeFactor > 0)) throw InputError("size factor must be positive");
+    RefinementOptions r;
+    r.maxRadiusEdge = o.minAngleDeg > 0 ? radiusEdgeForMinAngle(o.minAngleDeg) : o.maxRadiusEdge;
+    r.maxCircumradius = o.targetEdge > 0 ? o.sizeFactor * o.targetEdge / std::sqrt(3.0)
+                                         : std::numeric_limits<double>::infinity();
+    r.maxPoints = o.maxPoints;
+    r.boundary = o.boundary;
+    return r;
+}
+
+/// Runs a refiner round by round with progress; throws when the point budget stops it.
+RefinementStop runRefiner(DelaunayRefiner& r, const DomainMeshOptions& o, const std::string& stage) {
+    r.init();
+    while (r.step())
+        if (o.progress) o.progress(stage, r.stats().rounds, r.points().size());
+    if (r.stopReason() == RefinementStop::PointBudget)
+        throw InputError(stage + " reached the point budget of " + std::to_string(o.maxPoints) +
+                         " points before the bounds held; relax --size / --min-angle or raise the budget");
+    return r.stopReason();
+}
+
+/// Riemannian area of the domain on the canvas: sum over inside nodes of sqrt(det M) h^2.
+double metricArea(const DomainCanvas& cv) {
+    const double h = cv.geometry().spacing;
+    double a = 0;
+    for (std::size_t k = 0; k < cv.inside.size(); ++k)
+        if (cv.inside[k]) a += std::sqrt(std::max(cv.metric.node(k).det(), 0.0));
+    return a * h * h;
+}
+
+}  // namespace
+
+DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField* metric,
+                            const DomainMeshOptions& options) {
+    const auto t0 = Clock::now();
+    const RefinementOptions ro = refinementOptions(options);
+    if (options.lloydIterations < 0) throw InputError("Lloyd iterations must be >= 0");
+    DomainMeshResult res;
+    res.maxRadiusEdge = ro.maxRadiusEdge;
+    res.maxCircumradius = ro.maxCircumradius;
+    CanvasOptions co = options.canvas;
+    if (co.targetEdge <= 0) co.targetEdge = options.targetEdge;
+    auto t = Clock::now();
+    const DomainCanvas canvas = makeDomainCanvas(domain, metric, co);
+    res.canvas = canvas.geometry();
+    res.seconds.canvas = since(t);
+
+    t = Clock::now();
+    RefinementOptions ro2 = ro;
+    if (options.targetEdge > 0 && options.calibrateSize) {
+        res.idealTriangles = metricArea(canvas) / (std::sqrt(3.0) / 4 * options.targetEdge * options.targetEdge);
+        DelaunayRefiner first(domain, canvas, ro);
+        runRefiner(first, options, "refinement (size calibration)");
+        const double f = std::clamp(options.sizeFactor * std::sqrt(double(first.mesh().triangles.size()) /
+                                                                   std::max(res.idealTriangles, 1.0)),
+                                    1.1, 2.0);
+        ro2.maxCircumradius = f * options.targetEdge / std::sqrt(3.0);
+        res.maxCircumradius = ro2.maxCircumradius;
+    }
+    DelaunayRefiner refiner(domain, canvas, ro2);
+    res.stop = runRefiner(refiner, options, "refinement");
+    res.refinement = refiner.stats();
+    res.canvasBytes = refiner.memoryBytes() + canvas.geometry().size() * (sizeof(core::Tensor2) + 2);
+    res.seconds.refine = since(t);
+    const DelaunayRefiner* last = &refiner;
+
+    DelaunayRefiner* again = nullptr;
+    std::unique_ptr<DelaunayRefiner> second;
+    if (options.lloydIterations > 0) {
+        t = Clock::now();
+        std::vector<char> fixed(refiner.points().size(), 0);
+        for (std::size_t i = 0; i < fixed.size(); ++i)
+            fixed[i] = refiner.points()[i].kind != PointKind::Interior &&
+                       refiner.boundary().inProtectingBall(refiner.points()[i].position);
+        LloydOptions lo;
+        lo.maxIterations = options.lloydIterations;
+        GeodesicLloyd lloyd(domain, canvas, refiner.points(), lo, fixed);
+        lloyd.init();
+        while (lloyd.step())
+            if (options.progress) options.progress("lloyd", int(lloyd.energy().size()) - 1, lloyd.points().size());
+        res.lloyd = lloyd.result();
+        res.seconds.lloyd = since(t);
+
+        t = Clock::now();
+        second = std::make_unique<DelaunayRefiner>(domain, canvas, ro2, res.lloyd.points);
+        again = second.get();
+        res.stop = runRefiner(*again, options, "refinement after Lloyd");
+        res.rerefinement = again->stats();
+        res.seconds.rerefine = since(t);
+        last = again;
+    }
+    res.mesh = compactMesh(last->mesh());
+    res.nearSmallAngle.resize(res.mesh.triangles.size());
+    for (std::size_t k = 0; k < res.mesh.triangles.size(); ++k) res.nearSmallAngle[k] = last->nearSmallAngle(res.mesh, k);
+    res.seconds.total = since(t0);
+    return res;
+}
+
+}  // namespace riemesh::refine

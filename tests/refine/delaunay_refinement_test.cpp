@@ -1,0 +1,161 @@
+// Tests of delaunay_refinement.hpp: invariants, angle guarantee, small angles, anisotropy, bad options.
+
+#include "riemesh/refine/delaunay_refinement.hpp"
+
+#include "riemesh/core/error.hpp"
+#include "riemesh/core/mesh_quality.hpp"
+#include "riemesh/refine/conforming_triangulation.hpp"
+
+#include "domain_fixtures.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace riemesh;
+using namespace dtest;
+
+namespace {
+
+refine::RefinementResult refineSample(const Domain& dom, const refine::DomainCanvas& cv, double minAngle,
+                                      double maxR = std::numeric_limits<double>::infinity()) {
+    refine::RefinementOptions o;
+    o.maxRadiusEdge = refine::radiusEdgeForMinAngle(minAngle);
+    o.maxCircumradius = maxR;
+    return refine::refineDomain(dom, cv, o);
+}
+
+}  // namespace
+
+class EuclideanRefinement : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(EuclideanRefinement, InvariantsAndMinAngle28) {
+    const Domain dom = load(GetParam());
+    const refine::DomainCanvas cv = refine::makeDomainCanvas(dom, nullptr);
+    refine::DelaunayRefiner refiner(dom, cv, [] {
+        refine::RefinementOptions o;
+        o.maxRadiusEdge = refine::radiusEdgeForMinAngle(28);
+        return o;
+    }());
+    ASSERT_EQ(refiner.run(), refine::RefinementStop::QualityReached);
+    const core::TriMesh mesh = refine::compactMesh(refiner.mesh());
+    expectConforming(dom, mesh);
+    std::size_t exempt = 0;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        if (refiner.nearSmallAngle(mesh, t)) {
+            ++exempt;
+            continue;
+        }
+        EXPECT_GE(minAngleDeg(mesh, t), 28 - 1e-9) << GetParam() << " triangle " << t;
+    }
+    EXPECT_LE(exempt, mesh.triangles.size() / 4 + 8) << "too many triangles next to small angles";
+    if (dom.smallestAngleDeg().second >= 60) EXPECT_EQ(exempt, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Samples, EuclideanRefinement,
+                         ::testing::Values("key.poly", "square_hole.poly", "letter_a.poly", "sharp_wedge.poly",
+                                           "small_angles.poly"));
+
+TEST(DelaunayRefinement, SizeBoundHolds) {
+    const Domain dom = load("square_hole.poly");
+    const refine::DomainCanvas cv = refine::makeDomainCanvas(dom, nullptr);
+    const auto res = refineSample(dom, cv, 25, 0.5);
+    ASSERT_EQ(res.stop, refine::RefinementStop::QualityReached);
+    const core::TriMesh mesh = refine::compactMesh(res.mesh);
+    expectConforming(dom, mesh);
+    const auto q = core::measureQuality(mesh, nullptr);
+    for (const auto& t : q.triangles) EXPECT_LE(t.radiusEdge, refine::radiusEdgeForMinAngle(25) + 1e-9);
+    // Circumradius <= 0.5: triangle area is bounded below by size, so the count is large enough.
+    EXPECT_GT(mesh.triangles.size(), std::size_t(96 / (0.5 * 0.5 * 1.3)));
+}
+
+TEST(DelaunayRefinement, AnisotropicConstantMetricRatioBound) {
+    const Domain dom = load("square_hole.poly");
+    const MetricField metric = MetricField::fromSizes(square(-1, 11, 64), 1.0, 0.1, 0.5);
+    refine::CanvasOptions co;
+    co.targetEdge = 1;
+    const refine::DomainCanvas cv = refine::makeDomainCanvas(dom, &metric, co);
+    const double rho = std::numbers::sqrt2;
+    refine::RefinementOptions o;
+    o.maxRadiusEdge = rho;
+    o.maxCircumradius = 1 / std::sqrt(3.0);
+    refine::DelaunayRefiner refiner(dom, cv, o);
+    ASSERT_EQ(refiner.run(), refine::RefinementStop::QualityReached);
+    const core::TriMesh mesh = refine::compactMesh(refiner.mesh());
+    expectConforming(dom, mesh);
+    const auto q = core::measureQuality(mesh, &metric);
+    std::size_t exempt = 0;
+    for (std::size_t t = 0; t < q.triangles.size(); ++t) {
+        // The square's right-angled corners are small angles in this metric.
+        if (refiner.nearSmallAngle(mesh, t)) {
+            ++exempt;
+            continue;
+        }
+        EXPECT_LE(q.triangles[t].radiusEdge, rho * (1 + 1e-6)) << "triangle " << t;
+    }
+    EXPECT_GT(exempt, 0u);
+    EXPECT_LT(exempt, q.triangles.size() / 20);
+}
+
+TEST(DelaunayRefinement, RotatingMetricRatioBound) {
+    const Domain dom = load("key.poly");
+    const MetricField metric = rotatingMetric(square(-1, 11, 200), 1.0, 0.1, 10);
+    refine::CanvasOptions co;
+    co.targetEdge = 1;
+    const refine::DomainCanvas cv = refine::makeDomainCanvas(dom, &metric, co);
+    refine::RefinementOptions o;
+    o.maxRadiusEdge = std::numbers::sqrt2;
+    o.maxCircumradius = 1 / std::sqrt(3.0);
+    refine::DelaunayRefiner refiner(dom, cv, o);
+    ASSERT_EQ(refiner.run(), refine::RefinementStop::QualityReached);
+    const core::TriMesh mesh = refine::compactMesh(refiner.mesh());
+    expectConforming(dom, mesh);
+    // The refiner's ratio is in the mean tensor of the three corners; the quality module uses
+    // the tensor at the centroid: allow the difference of the two for a varying metric.
+    const auto q = core::measureQuality(mesh, &cv.metric);
+    std::size_t over = 0;
+    for (std::size_t t = 0; t < q.triangles.size(); ++t)
+        over += !refiner.nearSmallAngle(mesh, t) && q.triangles[t].radiusEdge > std::numbers::sqrt2 * 1.1;
+    EXPECT_LE(over, q.triangles.size() / 100);
+}
+
+TEST(DelaunayRefinement, StepwiseEqualsOneShot) {
+    const Domain dom = load("key.poly");
+    const refine::DomainCanvas cv = refine::makeDomainCanvas(dom, nullptr);
+    refine::RefinementOptions o;
+    o.maxRadiusEdge = refine::radiusEdgeForMinAngle(25);
+    o.maxCircumradius = 1.0;
+    const auto once = refine::refineDomain(dom, cv, o);
+    refine::DelaunayRefiner r(dom, cv, o);
+    r.init();
+    int rounds = 0;
+    while (r.step()) ++rounds;
+    EXPECT_EQ(r.stopReason(), once.stop);
+    ASSERT_EQ(r.points().size(), once.points.size());
+    for (std::size_t k = 0; k < once.points.size(); ++k) EXPECT_EQ(r.points()[k].position, once.points[k].position);
+    EXPECT_EQ(rounds, once.stats.rounds);
+}
+
+TEST(DelaunayRefinement, PointBudgetStopsAndSaysSo) {
+    const Domain dom = load("key.poly");
+    const refine::DomainCanvas cv = refine::makeDomainCanvas(dom, nullptr);
+    refine::RefinementOptions o;
+    o.maxCircumradius = 0.05;
+    o.maxPoints = 200;
+    const auto res = refine::refineDomain(dom, cv, o);
+    EXPECT_EQ(res.stop, refine::RefinementStop::PointBudget);
+    EXPECT_LE(res.points.size(), 200u + 8u);
+}
+
+TEST(DelaunayRefinement, RefusesBadOptions) {
+    const Domain dom = load("key.poly");
+    const refine::DomainCanvas cv = refine::makeDomainCanvas(dom, nullptr);
+    refine::RefinementOptions o;
+    o.maxRadiusEdge = refine::radiusEdgeForMinAngle(35);
+    EXPECT_THROW(refine::DelaunayRefiner(dom, cv, o), core::InputError);
+    o = {};
+    o.maxCircumradius = 0;
+    EXPECT_THROW(refine::DelaunayRefiner(dom, cv, o), core::InputError);
+    o.maxCircumradius = -1;
+    EXPECT_THROW(refine::DelaunayRefiner(dom, cv, o), core::InputError);
+    const MetricField small = MetricField::euclidean(square(0, 5, 10));
+    EXPECT_THROW(refine::makeDomainCanvas(dom, &small), core::InputError);
+}

@@ -1,0 +1,129 @@
+// Tests of domain_mesher.hpp (and reference_mesher.hpp): the pipeline's invariants, the
+// comparison with CGAL's Delaunay_mesher_2, anisotropic unit meshes after Lloyd, bad input.
+
+#include "riemesh/refine/domain_mesher.hpp"
+
+#include "riemesh/core/error.hpp"
+#include "riemesh/core/mesh_quality.hpp"
+#include "riemesh/refine/conforming_triangulation.hpp"
+#include "riemesh/refine/reference_mesher.hpp"
+
+#include "domain_fixtures.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace riemesh;
+using namespace dtest;
+
+TEST(DomainMesher, InvariantsWithHolesAndSmallAngles) {
+    for (const char* name : {"key.poly", "letter_a.poly", "small_angles.poly", "sharp_wedge.poly", "square_hole.poly"}) {
+        SCOPED_TRACE(name);
+        const Domain dom = load(name);
+        refine::DomainMeshOptions o;
+        o.minAngleDeg = 28;
+        o.targetEdge = 0.6;
+        o.lloydIterations = 3;
+        const auto r = refine::meshDomain(dom, nullptr, o);
+        EXPECT_EQ(r.stop, refine::RefinementStop::QualityReached);
+        expectConforming(dom, r.mesh);
+        ASSERT_EQ(r.nearSmallAngle.size(), r.mesh.triangles.size());
+        for (std::size_t t = 0; t < r.mesh.triangles.size(); ++t)
+            if (!r.nearSmallAngle[t]) {
+                EXPECT_GE(minAngleDeg(r.mesh, t), 28 - 1e-9) << "triangle " << t;
+            }
+        for (std::size_t k = 1; k < r.lloyd.energy.size(); ++k) EXPECT_LE(r.lloyd.energy[k], r.lloyd.energy[k - 1]);
+    }
+}
+
+TEST(DomainMesher, AgainstCgalDelaunayMesher) {
+    for (const char* name : {"key.poly", "letter_a.poly"}) {
+        SCOPED_TRACE(name);
+        const Domain dom = load(name);
+        const double angle = 25, edge = 0.4;
+        const auto ref = refine::cgalReferenceMesh(dom, angle, edge);
+        const core::TriMesh cg = refine::compactMesh(ref.mesh);
+        expectConforming(dom, cg);
+        refine::DomainMeshOptions o;
+        o.minAngleDeg = angle;
+        o.targetEdge = 0;
+        const refine::DomainCanvas cv = refine::makeDomainCanvas(dom, nullptr);
+        refine::RefinementOptions ro;
+        ro.maxRadiusEdge = refine::radiusEdgeForMinAngle(angle);
+        ro.maxEdgeLength = edge;
+        const auto ours = refine::refineDomain(dom, cv, ro);
+        const core::TriMesh mine = refine::compactMesh(ours.mesh);
+        expectConforming(dom, mine);
+        double minOurs = 180, minCgal = 180;
+        for (std::size_t t = 0; t < mine.triangles.size(); ++t) minOurs = std::min(minOurs, minAngleDeg(mine, t));
+        for (std::size_t t = 0; t < cg.triangles.size(); ++t) minCgal = std::min(minCgal, minAngleDeg(cg, t));
+        EXPECT_GE(minOurs, minCgal);
+        const double ratio = double(mine.triangles.size()) / double(cg.triangles.size());
+        EXPECT_GT(ratio, 0.8) << mine.triangles.size() << " vs CGAL " << cg.triangles.size();
+        EXPECT_LT(ratio, 1.2) << mine.triangles.size() << " vs CGAL " << cg.triangles.size();
+    }
+}
+
+namespace {
+
+void expectUnitMesh(const Domain& dom, const MetricField& metric, double minShare) {
+    refine::DomainMeshOptions o;
+    o.targetEdge = 1;
+    o.maxRadiusEdge = std::numbers::sqrt2;
+    o.lloydIterations = 12;
+    const auto r = refine::meshDomain(dom, &metric, o);
+    expectConforming(dom, r.mesh);
+    core::QualityOptions qo;
+    qo.targetLength = 1;
+    const auto q = core::measureQuality(r.mesh, &metric, qo);
+    EXPECT_GE(q.shareEdgesNearTarget, minShare) << "mean edge " << q.edgeLength.mean;
+    std::size_t over = 0, counted = 0;
+    for (std::size_t t = 0; t < q.triangles.size(); ++t) {
+        if (r.nearSmallAngle[t]) continue;
+        ++counted;
+        over += q.triangles[t].radiusEdge > std::numbers::sqrt2 * (1 + 1e-6);
+    }
+    // Exact for a constant metric; with a varying one the refiner's tensor (mean of the
+    // corners) and the quality module's (at the centroid) differ slightly.
+    EXPECT_LE(over, counted / 50) << over << " of " << counted << " triangles above the bound";
+    for (std::size_t k = 1; k < r.lloyd.energy.size(); ++k) EXPECT_LE(r.lloyd.energy[k], r.lloyd.energy[k - 1]);
+}
+
+}  // namespace
+
+TEST(DomainMesher, AnisotropicConstantRatio10UnitMesh) {
+    // Unit square, sizes 0.1 along 30 degrees and 0.01 across (ratio 10).
+    core::PolyData pd;
+    pd.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    pd.segments = {{0, 1, 1}, {1, 2, 1}, {2, 3, 1}, {3, 0, 1}};
+    const Domain dom(pd);
+    const MetricField metric = MetricField::fromSizes(square(-0.1, 1.1, 32), 0.1, 0.01, std::numbers::pi / 6);
+    expectUnitMesh(dom, metric, 0.95);
+}
+
+TEST(DomainMesher, AnisotropicRotatingUnitMesh) {
+    const Domain dom = load("square_hole.poly");
+    const MetricField metric = rotatingMetric(square(-1, 11, 240), 1.0, 0.1, 20);
+    expectUnitMesh(dom, metric, 0.95);
+}
+
+TEST(DomainMesher, BadInput) {
+    const Domain dom = load("key.poly");
+    refine::DomainMeshOptions o;
+    o.minAngleDeg = 35;
+    EXPECT_THROW(refine::meshDomain(dom, nullptr, o), core::InputError);
+    o = {};
+    o.targetEdge = -1;
+    EXPECT_THROW(refine::meshDomain(dom, nullptr, o), core::InputError);
+    o = {};
+    const MetricField small = MetricField::euclidean(square(0, 5, 10));
+    EXPECT_THROW(refine::meshDomain(dom, &small, o), core::InputError);
+    o.targetEdge = 0.05;
+    o.canvas.spacing = 0.1;
+    o.maxPoints = 500;
+    try {
+        refine::meshDomain(dom, nullptr, o);
+        FAIL() << "no error at the point budget";
+    } catch (const core::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("point budget"), std::string::npos) << e.what();
+    }
+}
