@@ -40,7 +40,7 @@ int main() try {
 
     imaging::FieldOverlay overlay;
     for (const auto& s : sources) overlay.points.push_back(s.position);
-    for (const core::Point2 from : {core::Point2(0.95, 0.9), core::Point2(-0.9, -0.2)})
+    for (const core::Point2& from : {core::Point2(0.95, 0.9), core::Point2(-0.9, -0.2)})
         overlay.paths.push_back(fastmarch::geodesicPath(metric, field, from).points);  // geodesics to the nearest site
     imaging::writeImage("01_distance_voronoi.png", imaging::renderField(field.distance, &field.labels, overlay));
     std::printf("wrote 01_distance_voronoi.png\n");
