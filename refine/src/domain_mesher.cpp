@@ -70,6 +70,9 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
     res.maxCircumradius = ro.maxCircumradius;
     CanvasOptions co = options.canvas;
     if (co.targetEdge <= 0) co.targetEdge = options.targetEdge;
+    // Without Lloyd the canvas only steers the refinement (staleness, sizes): 2 nodes per
+    // target edge suffice; Lloyd's energy and centres want the finer default.
+    if (options.lloydIterations == 0 && co.spacing <= 0) co.nodesPerEdge = std::min(co.nodesPerEdge, 2.0);
     auto t = Clock::now();
     const DomainCanvas canvas = makeDomainCanvas(domain, metric, co);
     res.canvas = canvas.geometry();
@@ -77,8 +80,9 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
 
     t = Clock::now();
     RefinementOptions ro2 = ro;
-    if (options.targetEdge > 0 && options.calibrateSize) {
+    if (options.targetEdge > 0)
         res.idealTriangles = metricArea(canvas) / (std::sqrt(3.0) / 4 * options.targetEdge * options.targetEdge);
+    if (options.targetEdge > 0 && options.calibrateSize && options.lloydIterations > 0) {
         DelaunayRefiner first(domain, canvas, ro);
         runRefiner(first, options, "refinement (size calibration)");
         const double f = std::clamp(options.sizeFactor * std::sqrt(double(first.mesh().triangles.size()) /

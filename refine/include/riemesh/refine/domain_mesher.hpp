@@ -16,7 +16,7 @@
 /// Size: `targetEdge` L is the wanted edge length in metric units (1 for a unit mesh). The
 /// refinement's circumradius bound is U* = sizeFactor x L / sqrt(3) (the circumradius of an
 /// equilateral triangle of side L, times a slack: Ruppert splits any triangle above U*, which
-/// leaves edges mostly below L). With calibrateSize the slack is corrected once from the
+/// leaves edges mostly below L). With Lloyd and calibrateSize the slack is corrected once from the
 /// triangle count against the ideal count T* = metric area / (sqrt(3)/4 L^2), which centres
 /// the edge lengths after Lloyd on about L.
 ///
@@ -48,13 +48,14 @@ struct DomainMeshOptions {
     double targetEdge = 0;
     /// U* = sizeFactor x L / sqrt(3) (see the file comment); unitless, > 0.
     double sizeFactor = 1.4;
-    /// With a size: after a first refinement, rescale sizeFactor once by sqrt(T / T*) (T the
+    /// With a size and Lloyd (which equalises edges, so the point count sets their length):
+    /// after a first refinement, rescale sizeFactor once by sqrt(T / T*) (T the
     /// triangle count, T* = metric area / (sqrt(3)/4 L^2) the count of an ideal unit mesh),
     /// clamped to [1.1, 2], and refine again, so the density matches L whatever the metric.
     bool calibrateSize = true;
     int lloydIterations = 0;              ///< geodesic Lloyd iterations after refinement (0 = none)
     std::size_t maxPoints = 5'000'000;    ///< point budget of each refinement (points)
-    CanvasOptions canvas;                 ///< canvas resolution (automatic by default)
+    CanvasOptions canvas;                 ///< canvas resolution (automatic; at most 2 nodes per edge without Lloyd)
     BoundarySamplingOptions boundary;     ///< small-angle protection
     /// Called after each refinement round and Lloyd iteration: (stage, round or iteration, points).
     std::function<void(const std::string&, int, std::size_t)> progress;

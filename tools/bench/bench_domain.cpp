@@ -1,0 +1,124 @@
+// Benchmarks of planar domain meshing (refine/domain_mesher.hpp), Release, one core.
+//
+// - BM_EuclideanHoles: samples/letter_a.poly (a letter with two holes), min angle 28, size
+//   chosen for about 100,000 triangles (target <= 3 s, peak <= 1 GB); the same run also times
+//   CGAL's Delaunay_mesher_2 on the same domain (counters cgal_*; ratio = ours / CGAL).
+// - BM_CgalReference: CGAL alone at 20.7 and 28 degrees with an edge bound giving ~100k triangles.
+// - BM_AnisotropicSquare: the unit square with the metric of issue 5,
+//   R(t) diag(1/0.05^2, 1/h2^2) R(t)^T, t = pi (x + y) / 2, h2 = 0.005 + 0.0225 (1 + sin 2 pi x);
+//   ideal count ~2,900 triangles (the metric area / (sqrt 3 / 4)); counters: triangles, ideal,
+//   unit-edge share, min / mean quality q; reference FreeFem++ BAMG: 2,861 triangles, 99.9%
+//   unit edges, mean q 0.956, min 0.63, 1.4 s.
+// Run one benchmark per process for a meaningful peak: --benchmark_filter=BM_EuclideanHoles
+
+#include "riemesh/core/domain.hpp"
+#include "riemesh/core/mesh_quality.hpp"
+#include "riemesh/refine/conforming_triangulation.hpp"
+#include "riemesh/refine/domain_mesher.hpp"
+#include "riemesh/refine/reference_mesher.hpp"
+
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace {
+
+using namespace riemesh;
+
+double peakMB() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_maxrss) / 1024.0;
+}
+
+core::Domain letter() { return core::readPoly(std::string(RIEMESH_SOURCE_DIR) + "/samples/letter_a.poly"); }
+
+double minAngle(const core::TriMesh& m) {
+    return core::measureQuality(m, nullptr).minAngleDeg.min;
+}
+
+void BM_EuclideanHoles(benchmark::State& state) {
+    const core::Domain dom = letter();
+    refine::DomainMeshOptions o;
+    o.minAngleDeg = 28;
+    o.targetEdge = double(state.range(0)) * 1e-3;  // physical units
+    refine::DomainMeshResult r;
+    for (auto _ : state) {
+        r = refine::meshDomain(dom, nullptr, o);
+        benchmark::DoNotOptimize(r.mesh.triangles.data());
+    }
+    state.counters["tri"] = double(r.mesh.triangles.size());
+    state.counters["min_angle"] = minAngle(r.mesh);
+    state.counters["rounds"] = r.refinement.rounds;
+    state.counters["canvas_nodes"] = double(r.canvas.size());
+    state.counters["s_canvas"] = r.seconds.canvas;
+    state.counters["s_refine"] = r.seconds.refine;
+    state.counters["peak_MB"] = peakMB();
+    // CGAL's Delaunay_mesher_2 in the same run, same domain, edge bound = our longest edge.
+    const auto q = core::measureQuality(r.mesh, nullptr);
+    const auto ref28 = refine::cgalReferenceMesh(dom, 28, q.edgeLength.max);
+    state.counters["cgal28_tri"] = double(ref28.mesh.triangles.size());
+    state.counters["cgal28_s"] = ref28.seconds;
+    state.counters["cgal28_min_angle"] = minAngle(refine::compactMesh(ref28.mesh));
+    state.counters["ratio_to_cgal28"] = r.seconds.total / ref28.seconds;
+    const auto ref20 = refine::cgalReferenceMesh(dom, 20.7, q.edgeLength.max);
+    state.counters["cgal20_tri"] = double(ref20.mesh.triangles.size());
+    state.counters["cgal20_s"] = ref20.seconds;
+    state.counters["ratio_to_cgal20"] = r.seconds.total / ref20.seconds;
+}
+BENCHMARK(BM_EuclideanHoles)->Arg(28)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+core::MetricField issueMetric(int n) {
+    core::GridGeometry g;
+    g.width = g.height = n;
+    g.origin = core::Point2(0, 0);
+    g.spacing = 1.0 / (n - 1);
+    core::Grid2<core::Tensor2> t(g);
+    for (int r = 0; r < n; ++r)
+        for (int c = 0; c < n; ++c) {
+            const core::Point2 p = g.position(r, c);
+            const double h2 = 0.005 + 0.0225 * (1 + std::sin(2 * std::numbers::pi * p.x()));
+            t(r, c) = core::Tensor2::fromSizes(0.05, h2, std::numbers::pi * (p.x() + p.y()) / 2);
+        }
+    return core::MetricField(std::move(t));
+}
+
+void BM_AnisotropicSquare(benchmark::State& state) {
+    core::PolyData pd;
+    pd.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    pd.segments = {{0, 1, 1}, {1, 2, 1}, {2, 3, 1}, {3, 0, 1}};
+    const core::Domain dom(pd);
+    const core::MetricField metric = issueMetric(401);
+    refine::DomainMeshOptions o;
+    o.targetEdge = 1;
+    o.lloydIterations = int(state.range(0));
+    refine::DomainMeshResult r;
+    for (auto _ : state) {
+        r = refine::meshDomain(dom, &metric, o);
+        benchmark::DoNotOptimize(r.mesh.triangles.data());
+    }
+    double area = 0;  // metric area, for the ideal count
+    const auto& g = metric.geometry();
+    for (std::size_t k = 0; k < g.size(); ++k) area += std::sqrt(metric.node(k).det());
+    area *= 1.0 / double(g.size());
+    core::QualityOptions qo;
+    qo.targetLength = 1;
+    const auto q = core::measureQuality(r.mesh, &metric, qo);
+    state.counters["tri"] = double(r.mesh.triangles.size());
+    state.counters["ideal_tri"] = area / (std::sqrt(3.0) / 4);
+    state.counters["unit_edges_%"] = 100 * q.shareEdgesNearTarget;
+    state.counters["q_min"] = q.q.min;
+    state.counters["q_mean"] = q.q.mean;
+    state.counters["rho_max"] = q.radiusEdge.max;
+    state.counters["s_refine"] = r.seconds.refine;
+    state.counters["s_lloyd"] = r.seconds.lloyd + r.seconds.rerefine;
+    state.counters["peak_MB"] = peakMB();
+}
+BENCHMARK(BM_AnisotropicSquare)->Arg(0)->Arg(6)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();

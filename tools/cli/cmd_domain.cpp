@@ -1,0 +1,189 @@
+/// \file cmd_domain.cpp
+/// `riemesh domain IN.poly [--metric FILE.npy|preset] [--size U] [--max-ratio R | --min-angle D]
+/// [--lloyd N] -o OUT.(node|ele|msh|vtk|obj|svg) [--png picture.png] [--report report.json]`:
+/// quality meshing of a planar domain by anisotropic Delaunay refinement on a fast-marching
+/// canvas, optionally followed by geodesic Lloyd (refine/domain_mesher.hpp).
+
+#include "command.hpp"
+#include "metric_spec.hpp"
+#include "quality_json.hpp"
+
+#include "riemesh/core/domain.hpp"
+#include "riemesh/core/error.hpp"
+#include "riemesh/core/mesh_io.hpp"
+#include "riemesh/core/mesh_quality.hpp"
+#include "riemesh/fastmarch/fast_marching.hpp"
+#include "riemesh/imaging/field_picture.hpp"
+#include "riemesh/imaging/image_io.hpp"
+#include "riemesh/refine/domain_mesher.hpp"
+
+#include <nlohmann/json.hpp>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace riemesh::cli {
+
+namespace {
+
+struct DomainArgs {
+    std::string input, output, png, report;
+    MetricArgs metric;
+    std::optional<double> size, maxRatio, minAngle;
+    int lloyd = 0;
+    double canvasSpacing = 0;
+    std::size_t maxPoints = 5'000'000;
+};
+
+double peakMemoryMB() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_maxrss) / 1024.0;
+}
+
+refine::DomainMeshOptions meshOptions(const DomainArgs& a) {
+    if (a.maxRatio && a.minAngle) throw UsageError("give either --max-ratio or --min-angle, not both");
+    refine::DomainMeshOptions o;
+    if (a.size) {
+        if (!(*a.size > 0)) throw core::InputError("--size must be positive, got " + std::to_string(*a.size));
+        o.targetEdge = *a.size;
+    }
+    if (a.minAngle) {
+        if (!(*a.minAngle > 0)) throw core::InputError("--min-angle must be positive, got " + std::to_string(*a.minAngle));
+        o.minAngleDeg = *a.minAngle;
+    }
+    if (a.maxRatio) {
+        const double lo = refine::radiusEdgeForMinAngle(refine::kMaxMinAngleDeg);
+        if (!(*a.maxRatio >= lo))
+            throw core::InputError("--max-ratio " + std::to_string(*a.maxRatio) + " cannot be reached: refinement " +
+                                   "terminates only for ratios >= " + std::to_string(lo) + " (min angle 34 degrees)");
+        o.maxRadiusEdge = *a.maxRatio;
+    }
+    o.lloydIterations = a.lloyd;
+    o.maxPoints = a.maxPoints;
+    o.canvas.spacing = a.canvasSpacing;
+    return o;
+}
+
+nlohmann::json reportJson(const refine::DomainMeshResult& r, const core::QualityReport& qe,
+                          const core::QualityReport& qm, const core::MeshCheck& check, double seconds) {
+    std::size_t exempt = 0;
+    for (char c : r.nearSmallAngle) exempt += c != 0;
+    const auto& g = r.canvas;
+    return {{"vertices", r.mesh.vertices.size()},
+            {"triangles", r.mesh.triangles.size()},
+            {"boundaryEdges", r.mesh.edges.size()},
+            {"trianglesNearSmallAngles", exempt},
+            {"stop", refine::toString(r.stop)},
+            {"bounds", {{"maxRadiusEdge", r.maxRadiusEdge}, {"maxCircumradius", std::isfinite(r.maxCircumradius) ? nlohmann::json(r.maxCircumradius) : nlohmann::json(nullptr)}}},
+            {"canvas", {{"width", g.width}, {"height", g.height}, {"spacing", g.spacing}, {"bytes", r.canvasBytes}}},
+            {"refinement", {{"rounds", r.refinement.rounds}, {"boundarySplits", r.refinement.boundarySplits},
+                            {"triplePoints", r.refinement.triplePoints}, {"staleSkips", r.refinement.staleSkips},
+                            {"canvasTouched", r.refinement.canvasTouched}}},
+            {"lloyd", {{"iterations", r.lloyd.iterations}, {"energy", r.lloyd.energy}, {"stepLength", r.lloyd.stepLength},
+                       {"stop", refine::toString(r.lloyd.stop)},
+                       {"pointsAddedAfter", r.rerefinement.triplePoints + r.rerefinement.boundarySplits}}},
+            {"euclidean", qualityJson(qe, check)},
+            {"metric", qualityJson(qm, check)},
+            {"seconds", {{"canvas", r.seconds.canvas}, {"refine", r.seconds.refine}, {"lloyd", r.seconds.lloyd},
+                         {"refineAfterLloyd", r.seconds.rerefine}, {"mesher", r.seconds.total}, {"total", seconds}}},
+            {"peakMemoryMB", peakMemoryMB()}};
+}
+
+void writePicture(const std::string& path, const core::Domain& d, const core::MetricField* metric,
+                  const refine::DomainMeshResult& r) {
+    refine::CanvasOptions co;
+    co.spacing = r.canvas.spacing;
+    const refine::DomainCanvas cv = refine::makeDomainCanvas(d, metric, co);
+    std::vector<fastmarch::Source> src;
+    for (const auto& p : r.mesh.vertices) src.push_back(fastmarch::Source{p});
+    const fastmarch::FastMarchResult f = fastmarch::fastMarch(cv.metric, src, {}, &cv.mask);
+    imaging::FieldOverlay overlay;
+    for (const auto& t : r.mesh.triangles)
+        for (int k = 0; k < 3; ++k)
+            if (t[k] < t[(k + 1) % 3]) overlay.paths.push_back({r.mesh.vertices[t[k]], r.mesh.vertices[t[(k + 1) % 3]]});
+    imaging::FieldPictureOptions po;
+    po.isoLines = 0;
+    imaging::writeImage(path, imaging::renderField(f.distance, &f.labels, overlay, po));
+}
+
+void run(const DomainArgs& a, const Context& ctx) {
+    const auto start = std::chrono::steady_clock::now();
+    refine::DomainMeshOptions o = meshOptions(a);
+    core::meshFormatOf(a.output);  // refuse a bad extension before the work
+    core::Domain d;
+    {
+        Stage s(ctx, "read " + a.input);
+        d = core::readPoly(a.input);
+    }
+    std::optional<core::MetricField> metric;
+    if (!a.metric.spec.empty()) {
+        Stage s(ctx, "metric");
+        metric = loadMetric(a.metric);
+    }
+    o.progress = [](const std::string& stage, int round, std::size_t points) {
+        if (round % 10 == 0) std::fprintf(stderr, "riemesh: %s: round %d, %zu points\n", stage.c_str(), round, points);
+    };
+    refine::DomainMeshResult r;
+    {
+        Stage s(ctx, "mesh");
+        r = refine::meshDomain(d, metric ? &*metric : nullptr, o);
+    }
+    const core::MeshCheck check = core::checkMesh(r.mesh);
+    if (!check.ok()) throw std::runtime_error("internal error: the mesh is invalid: " + check.summary());
+    core::QualityOptions qo;
+    qo.targetLength = o.targetEdge > 0 ? o.targetEdge : 1.0;
+    const core::QualityReport qe = core::measureQuality(r.mesh, nullptr, qo);
+    const core::QualityReport qm = metric ? core::measureQuality(r.mesh, &*metric, qo) : qe;
+    {
+        Stage s(ctx, "write " + a.output);
+        core::writeMesh(a.output, r.mesh);
+    }
+    if (!a.png.empty()) {
+        Stage s(ctx, "picture " + a.png);
+        writePicture(a.png, d, metric ? &*metric : nullptr, r);
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const nlohmann::json rep = reportJson(r, qe, qm, check, seconds);
+    if (!a.report.empty()) {
+        const std::string tmp = a.report + ".tmp";
+        {
+            std::ofstream out(tmp);
+            out << rep.dump(2) << "\n";
+            if (!out) throw core::InputError(a.report + ": cannot write the report");
+        }
+        std::rename(tmp.c_str(), a.report.c_str());
+    }
+    std::printf("%s: %zu vertices, %zu triangles, min angle %.2f deg (metric %.2f), max radius-edge %.3f (metric), "
+                "%.1f%% metric edges in [L/sqrt2, L sqrt2], %.2f s, peak %.0f MB\n",
+                a.output.c_str(), r.mesh.vertices.size(), r.mesh.triangles.size(), qe.minAngleDeg.min,
+                qm.minAngleDeg.min, qm.radiusEdge.max, 100 * qm.shareEdgesNearTarget, seconds, peakMemoryMB());
+}
+
+}  // namespace
+
+void registerDomain(CLI::App& app, const Context& ctx) {
+    auto a = std::make_shared<DomainArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "domain", "Mesh a .poly domain by anisotropic Delaunay refinement on a fast-marching canvas (+ geodesic Lloyd)");
+    cmd->add_option("input", a->input, "domain file (.poly)")->required();
+    cmd->add_option("-o,--output", a->output, "output mesh (.node/.ele, .msh, .vtk, .obj, .svg)")->required();
+    addMetricOptions(*cmd, a->metric, false);
+    cmd->add_option("--size", a->size, "target edge length in metric units (a length for the Euclidean metric)");
+    cmd->add_option("--max-ratio", a->maxRatio, "largest circumradius / shortest edge in the metric (default 1.414)");
+    cmd->add_option("--min-angle", a->minAngle, "smallest angle in degrees (<= 34; rho = 1 / (2 sin angle))");
+    cmd->add_option("--lloyd", a->lloyd, "geodesic Lloyd iterations after refinement")->check(CLI::Range(0, 10000));
+    cmd->add_option("--canvas-spacing", a->canvasSpacing, "canvas node spacing (physical units; default automatic)");
+    cmd->add_option("--max-points", a->maxPoints, "point budget; refinement stops with an error when reached");
+    cmd->add_option("--png", a->png, "picture: canvas Voronoi cells of the mesh vertices with the mesh edges");
+    cmd->add_option("--report", a->report, "JSON report (counts, angles, ratios, edge lengths, timings, memory)");
+    cmd->callback([a, &ctx]() { run(*a, ctx); });
+}
+
+}  // namespace riemesh::cli
