@@ -70,9 +70,9 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
     res.maxCircumradius = ro.maxCircumradius;
     CanvasOptions co = options.canvas;
     if (co.targetEdge <= 0) co.targetEdge = options.targetEdge;
-    // Without Lloyd the canvas only steers the refinement (staleness, sizes): 2 nodes per
-    // target edge suffice; Lloyd's energy and centres want the finer default.
-    if (options.lloydIterations == 0 && co.spacing <= 0) co.nodesPerEdge = std::min(co.nodesPerEdge, 2.0);
+    // Without Lloyd the canvas only steers the refinement (staleness, sizes; the triangulation
+    // is exact): 1.5 nodes per target edge suffice. Lloyd's energy and centres want the default.
+    if (options.lloydIterations == 0 && co.spacing <= 0) co.nodesPerEdge = std::min(co.nodesPerEdge, 1.5);
     auto t = Clock::now();
     const DomainCanvas canvas = makeDomainCanvas(domain, metric, co);
     res.canvas = canvas.geometry();

@@ -95,6 +95,7 @@ void BM_AnisotropicSquare(benchmark::State& state) {
     refine::DomainMeshOptions o;
     o.targetEdge = 1;
     o.lloydIterations = int(state.range(0));
+    o.canvas.nodesPerEdge = 2;  // canvas: 2 nodes per smallest target edge (default 3)
     refine::DomainMeshResult r;
     for (auto _ : state) {
         r = refine::meshDomain(dom, &metric, o);

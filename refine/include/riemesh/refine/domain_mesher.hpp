@@ -55,7 +55,7 @@ struct DomainMeshOptions {
     bool calibrateSize = true;
     int lloydIterations = 0;              ///< geodesic Lloyd iterations after refinement (0 = none)
     std::size_t maxPoints = 5'000'000;    ///< point budget of each refinement (points)
-    CanvasOptions canvas;                 ///< canvas resolution (automatic; at most 2 nodes per edge without Lloyd)
+    CanvasOptions canvas;                 ///< canvas resolution (automatic; at most 1.5 nodes per edge without Lloyd)
     BoundarySamplingOptions boundary;     ///< small-angle protection
     /// Called after each refinement round and Lloyd iteration: (stage, round or iteration, points).
     std::function<void(const std::string&, int, std::size_t)> progress;
