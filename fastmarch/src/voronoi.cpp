@@ -439,8 +439,17 @@ std::vector<GeodesicDelaunayEdge> geodesicDelaunayEdges(const core::MetricField&
             }
             return g.position(std::size_t(node));
         };
-        const GeodesicPathResult toA = geodesicPath(metric, field, startFor(e.a, e.nodeA), options);
-        const GeodesicPathResult toB = geodesicPath(metric, field, startFor(e.b, e.nodeB), options);
+        // without a step budget, a path that slides off course would run to the grid-wide default
+        auto optionsFor = [&](int label) {
+            GeodesicPathOptions o = options;
+            if (o.maxSteps == 0) {
+                const double len = (diagram.cells[std::size_t(label)].site - e.doublePoint).norm() / g.spacing;
+                o.maxSteps = std::size_t(8 * len / std::max(o.stepGridSteps, 1e-3)) + 64;
+            }
+            return o;
+        };
+        const GeodesicPathResult toA = geodesicPath(metric, field, startFor(e.a, e.nodeA), optionsFor(e.a));
+        const GeodesicPathResult toB = geodesicPath(metric, field, startFor(e.b, e.nodeB), optionsFor(e.b));
         ge.complete = toA.stop == PathStop::ReachedSource && toB.stop == PathStop::ReachedSource &&
                       toA.label == e.a && toB.label == e.b;
         ge.path.assign(toA.points.rbegin(), toA.points.rend());

@@ -9,5 +9,6 @@ add_executable(riemesh
   cmd_convert.cpp
   cmd_metric.cpp
   cmd_image.cpp
+  cmd_sample.cpp
 )
 target_link_libraries(riemesh PRIVATE riemesh::core riemesh::fastmarch riemesh::imaging riemesh::refine CLI11::CLI11 nlohmann_json::nlohmann_json riemesh::warnings)

@@ -118,8 +118,10 @@ struct GeodesicDelaunayEdge {
 };
 
 /// Geodesic Delaunay edges of every Voronoi edge of `diagram`: the two geodesic paths from the
-/// double point w_ab to x_a and x_b, each started just inside its own cell (on the grid edge
-/// of the double point) so the backtracking descends to the right site.
+/// double point w_ab to x_a and x_b, each started up to two grid steps inside its own cell so
+/// the backtracking descends to the right site. With options.maxSteps = 0 each half gets a
+/// budget of 8 times its straight length (in steps), so a path that goes astray ends early
+/// (complete = false).
 std::vector<GeodesicDelaunayEdge> geodesicDelaunayEdges(const core::MetricField& metric, const FastMarchResult& field,
                                                         const VoronoiDiagram& diagram,
                                                         const GeodesicPathOptions& options = {});
