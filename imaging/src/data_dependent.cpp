@@ -74,6 +74,14 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
         }
         r.mseHistory.push_back(refit(pm, image, o.fit));
     }
+    const bool interpolate = o.fit.method == FitMethod::Interpolate;
+    for (int pass = 0; pass < o.relocationPasses; ++pass) {
+        pm.buildStars();
+        for (int v = 0; v < pm.vertexCount(); ++v)
+            if (pm.relocateVertex(v, o.relocationStepPx, o.minGain, o.minDoubleAreaPx2, interpolate) > 0) ++r.moves;
+        r.flips += pm.flipSweep(pm.interiorEdges(), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
+        r.mseHistory.push_back(refit(pm, image, o.fit));
+    }
     r.mesh = pm.toTriMesh();
     const PixelMap finalMap = pm.toPixelMap();
     r.fit.channels = image.channels;

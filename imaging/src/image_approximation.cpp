@@ -124,20 +124,13 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     r.sampledVertices = mesh.vertexCount();
     r.timings.triangulation = since(t);
 
-    report(o, "fit");
-    t = Clock::now();
     DataDependentOptions dd;
     dd.fit.method = o.fit;
     dd.flipRounds = o.flipRounds;
+    dd.insertBatchFraction = o.insertBatchFraction;
+    dd.relocationPasses = o.relocationPasses;
+    dd.relocationStepPx = o.relocationStepPx;
     dd.insertVertices = o.vertices > mesh.vertexCount() ? o.vertices - mesh.vertexCount() : 0;
-    {
-        const PixelMap map = rasterizeMesh(mesh, image.width, image.height);
-        FitOptions fo;
-        fo.method = o.fit;
-        const FitResult fit = fitVertexValues(mesh, map, image, fo);
-        r.psnrBeforeImprove = 10 * std::log10(255.0 * 255.0 / std::max(fit.mse, 1e-12));
-    }
-    r.timings.fit = since(t);
 
     report(o, "improve");
     t = Clock::now();
@@ -145,6 +138,8 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     r.mesh = std::move(improved.mesh);
     r.insertedVertices = improved.inserted;
     r.flips = improved.flips;
+    r.relocations = improved.moves;
+    r.psnrBeforeImprove = 10 * std::log10(255.0 * 255.0 / std::max(improved.mseHistory.front(), 1e-12));
     r.timings.improve = since(t);
 
     report(o, "render");

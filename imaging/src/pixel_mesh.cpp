@@ -1,15 +1,25 @@
 #include "pixel_mesh.hpp"
 
 #include "riemesh/core/error.hpp"
+#include "riemesh/imaging/approximation.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 
 namespace riemesh::imaging::detail {
 
 namespace {
 inline core::Point2 pixelPoint(long p, int width) { return {double(p % width), double(p / width)}; }
+/// bary() of pixel_map.hpp, inlined here for the hot loops (same formula).
+inline std::array<double, 3> bary(const core::Point2& a, const core::Point2& b, const core::Point2& c,
+                                  const core::Point2& p) {
+    const double d = core::orient2d(a, b, c);
+    const double w1 = core::orient2d(a, p, c) / d;
+    const double w2 = core::orient2d(a, b, p) / d;
+    return {1.0 - w1 - w2, w1, w2};
+}
 inline std::uint64_t edgeKey(int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); }
 }  // namespace
 
@@ -35,7 +45,7 @@ PixelMesh::PixelMesh(const core::TriMesh& mesh, const PixelMap& map, const Image
 
 double PixelMesh::pixelError(long p, int t) const {
     const auto& tr = tri_[std::size_t(t)];
-    const auto w = barycentric(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]], pixelPoint(p, image_.width));
+    const auto w = bary(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]], pixelPoint(p, image_.width));
     const std::size_t ch = std::size_t(image_.channels);
     double e = 0;
     for (std::size_t k = 0; k < ch; ++k) {
@@ -59,7 +69,7 @@ int PixelMesh::owner(long p, const int* cands, int n) const {
     double bestMin = -1e300;
     for (int i = 0; i < n; ++i) {
         const auto& tr = tri_[std::size_t(cands[i])];
-        const auto w = barycentric(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]], q);
+        const auto w = bary(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]], q);
         const double m = std::min({w[0], w[1], w[2]});
         if (m >= -kInsideTolerance) return cands[i];
         if (m > bestMin) bestMin = m, best = cands[i];
@@ -186,6 +196,133 @@ int PixelMesh::splitAtPixel(int t, long pixel) {
     return v;
 }
 
+void PixelMesh::buildStars() {
+    starStart_.assign(pos_.size() + 1, 0);
+    for (const auto& tr : tri_)
+        for (int v : tr) ++starStart_[std::size_t(v) + 1];
+    for (std::size_t v = 0; v < pos_.size(); ++v) starStart_[v + 1] += starStart_[v];
+    star_.assign(starStart_.back(), 0);
+    std::vector<std::uint32_t> fill(starStart_.begin(), starStart_.end() - 1);
+    for (std::size_t t = 0; t < tri_.size(); ++t)
+        for (int v : tri_[t]) star_[fill[std::size_t(v)]++] = std::uint32_t(t);
+}
+
+double PixelMesh::starErrorAt(int v, core::Point2 q, double minDoubleArea, bool interpolate, bool commit) {
+    const std::uint32_t* s = star_.data() + starStart_[std::size_t(v)];
+    const int n = int(starStart_[std::size_t(v) + 1] - starStart_[std::size_t(v)]);
+    if (n == 0 || n > 64) return std::numeric_limits<double>::infinity();
+    const core::Point2 old = pos_[std::size_t(v)];
+    pos_[std::size_t(v)] = q;
+    int cands[64];
+    for (int i = 0; i < n; ++i) {
+        cands[i] = int(s[i]);
+        const auto& tr = tri_[s[i]];
+        if (core::orient2d(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]]) < minDoubleArea) {
+            pos_[std::size_t(v)] = old;
+            return std::numeric_limits<double>::infinity();
+        }
+    }
+    const std::size_t ch = std::size_t(image_.channels);
+    double oldValues[4] = {0, 0, 0, 0};
+    for (std::size_t k = 0; k < ch; ++k) {
+        oldValues[k] = values_[std::size_t(v) * ch + k];
+        if (interpolate) values_[std::size_t(v) * ch + k] = sampleBilinear(image_, q.x(), q.y(), int(k));
+    }
+    double see = 0, sww = 0, swe[4] = {0, 0, 0, 0};
+    scratchPix_.clear();
+    scratchOwner_.clear();
+    for (int i = 0; i < n; ++i) {
+        std::swap(cands[0], cands[i]);  // a pixel most likely stays in its triangle: test that one first
+        for (std::uint32_t p : pix_[s[i]]) {
+            const int o = owner(long(p), cands, n);
+            scratchPix_.push_back(p);
+            scratchOwner_.push_back(o);
+            const auto& tr = tri_[std::size_t(o)];
+            const auto w = bary(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]], pixelPoint(long(p), image_.width));
+            const double wv = tr[0] == v ? w[0] : tr[1] == v ? w[1] : w[2];
+            sww += wv * wv;
+            for (std::size_t k = 0; k < ch; ++k) {
+                const double e = w[0] * values_[std::size_t(tr[0]) * ch + k] + w[1] * values_[std::size_t(tr[1]) * ch + k] +
+                                 w[2] * values_[std::size_t(tr[2]) * ch + k] - image_.data[std::size_t(p) * ch + k];
+                see += e * e;
+                swe[k] += wv * e;
+            }
+        }
+        std::swap(cands[0], cands[i]);
+    }
+    const bool shift = !interpolate && sww > 1e-12;  // closed-form optimal change of v's values
+    double err = see;
+    if (shift)
+        for (std::size_t k = 0; k < ch; ++k) err -= swe[k] * swe[k] / sww;
+    if (!commit) {
+        pos_[std::size_t(v)] = old;
+        for (std::size_t k = 0; k < ch; ++k) values_[std::size_t(v) * ch + k] = oldValues[k];
+        return err;
+    }
+    for (int i = 0; i < n; ++i) pix_[s[i]].clear();
+    for (std::size_t i = 0; i < scratchPix_.size(); ++i) pix_[std::size_t(scratchOwner_[i])].push_back(scratchPix_[i]);
+    if (shift)
+        for (std::size_t k = 0; k < ch; ++k) values_[std::size_t(v) * ch + k] -= swe[k] / sww;
+    return err;
+}
+
+core::Point2 PixelMesh::starGradient(int v) const {
+    const std::size_t ch = std::size_t(image_.channels);
+    double gx = 0, gy = 0;
+    for (std::uint32_t i = starStart_[std::size_t(v)]; i < starStart_[std::size_t(v) + 1]; ++i) {
+        const auto& tr = tri_[star_[i]];
+        const core::Point2 &a = pos_[tr[0]], &b = pos_[tr[1]], &c = pos_[tr[2]];
+        const double d = core::orient2d(a, b, c);
+        if (!(d > 0)) continue;
+        const int iv = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
+        for (std::size_t k = 0; k < ch; ++k) {
+            const double fa = values_[std::size_t(tr[0]) * ch + k], fb = values_[std::size_t(tr[1]) * ch + k],
+                         fc = values_[std::size_t(tr[2]) * ch + k];
+            // gradient of the linear function on the triangle
+            const double fx = ((fb - fa) * (c.y() - a.y()) - (fc - fa) * (b.y() - a.y())) / d;
+            const double fy = ((fc - fa) * (b.x() - a.x()) - (fb - fa) * (c.x() - a.x())) / d;
+            double se = 0;  // sum of e * w_v: d f(p) / d v = -w_v(p) grad f
+            for (std::uint32_t p : pix_[star_[i]]) {
+                const auto w = bary(a, b, c, pixelPoint(long(p), image_.width));
+                const double f = w[0] * fa + w[1] * fb + w[2] * fc;
+                se += (f - image_.data[std::size_t(p) * ch + k]) * w[std::size_t(iv)];
+            }
+            gx -= 2 * se * fx;
+            gy -= 2 * se * fy;
+        }
+    }
+    return {gx, gy};
+}
+
+double PixelMesh::relocateVertex(int v, double maxStepPx, double minGain, double minDoubleArea, bool interpolate) {
+    const core::Point2 p = pos_[std::size_t(v)];
+    const double W = image_.width - 1, H = image_.height - 1;
+    const bool onX = p.x() <= 0 || p.x() >= W, onY = p.y() <= 0 || p.y() >= H;
+    if (onX && onY) return 0;  // corner
+    core::Point2 g = starGradient(v);
+    if (onX) g.x() = 0;
+    if (onY) g.y() = 0;
+    const double gn = std::hypot(g.x(), g.y());
+    if (!(gn > 0)) return 0;
+    double shortest = 1e300;
+    for (std::uint32_t i = starStart_[std::size_t(v)]; i < starStart_[std::size_t(v) + 1]; ++i)
+        for (int u : tri_[star_[i]])
+            if (u != v) shortest = std::min(shortest, std::hypot(pos_[u].x() - p.x(), pos_[u].y() - p.y()));
+    double before = 0;
+    for (std::uint32_t i = starStart_[std::size_t(v)]; i < starStart_[std::size_t(v) + 1]; ++i)
+        before += triangleError(int(star_[i]));
+    double step = std::min(maxStepPx, 0.3 * shortest);
+    for (int trial = 0; trial < 3; ++trial, step *= 0.5) {
+        const core::Point2 q(p.x() - step * g.x() / gn, p.y() - step * g.y() / gn);
+        const double after = starErrorAt(v, q, minDoubleArea, interpolate, false);
+        if (before - after > minGain) {
+            starErrorAt(v, q, minDoubleArea, interpolate, true);
+            return before - after;
+        }
+    }
+    return 0;
+}
+
 core::TriMesh PixelMesh::toTriMesh() const {
     core::TriMesh m;
     m.vertices = pos_;
@@ -204,7 +341,7 @@ PixelMap PixelMesh::toPixelMap() const {
     for (int t = 0; t < int(tri_.size()); ++t) {
         const auto& tr = tri_[std::size_t(t)];
         for (std::uint32_t p : pix_[std::size_t(t)]) {
-            const auto w = barycentric(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]], pixelPoint(long(p), image_.width));
+            const auto w = bary(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]], pixelPoint(long(p), image_.width));
             map.triangle[p] = t;
             map.weights[p] = {float(w[0]), float(w[1]), float(w[2])};
         }

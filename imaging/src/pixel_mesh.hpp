@@ -1,8 +1,9 @@
 #pragma once
 /// \file pixel_mesh.hpp (private)
 /// An editable triangle mesh of an image's pixel rectangle that knows which pixels each triangle
-/// holds: edge flips and triangle splits keep the pixel lists current, so the squared error of
-/// a local change is evaluated on the few pixels it touches (data-dependent triangulation).
+/// holds: edge flips, triangle splits and vertex moves keep the pixel lists current, so the
+/// squared error of a local change is evaluated on the few pixels it touches (data-dependent
+/// triangulation).
 
 #include "riemesh/core/trimesh.hpp"
 #include "riemesh/imaging/image_values.hpp"
@@ -45,6 +46,17 @@ public:
     /// Every interior edge once, as (triangle, corner) pairs.
     std::vector<std::array<int, 2>> interiorEdges() const;
 
+    /// Vertex relocation (connectivity fixed). `buildStars()` must be called after the last
+    /// flip or split and before `relocateVertex`.
+    void buildStars();
+    /// Moves vertex v a step down the gradient of the squared error of its star (values fixed,
+    /// then v's own values re-optimised in closed form), trying step lengths maxStepPx, /2, /4
+    /// (capped at 0.3 of the shortest incident edge). Corners stay, vertices on a side of the
+    /// pixel rectangle slide along it; a step is taken only when every star triangle keeps
+    /// twice-area >= minDoubleArea and the error drops by more than minGain. With `interpolate`,
+    /// v's values are the image's bilinear samples at its new position instead. Returns the decrease.
+    double relocateVertex(int v, double maxStepPx, double minGain, double minDoubleArea, bool interpolate);
+
     core::TriMesh toTriMesh() const;
     PixelMap toPixelMap() const;
 
@@ -54,6 +66,13 @@ private:
     int owner(long p, const int* cands, int n) const;
     void replaceNeighbour(int x, int p, int q, int with);
     void pushEdges(int t, std::vector<std::array<int, 2>>& queue) const;
+    /// Squared error of v's star with v at q and v's values shifted optimally (per channel);
+    /// +inf when a star triangle would have twice-area < minDoubleArea. With commit, the move,
+    /// the pixel lists and the values are applied. With interpolate, v's values are the image's
+    /// samples at q (no optimal shift).
+    double starErrorAt(int v, core::Point2 q, double minDoubleArea, bool interpolate, bool commit);
+    /// Gradient of the star's squared error with respect to v's position (values fixed).
+    core::Point2 starGradient(int v) const;
 
     const ImageValues& image_;
     std::vector<core::Point2> pos_;
@@ -62,6 +81,9 @@ private:
     std::vector<std::vector<std::uint32_t>> pix_;
     std::vector<double> values_;
     std::array<int, 3> lastSplit_{-1, -1, -1};
+    std::vector<std::uint32_t> starStart_, star_;  ///< CSR: triangles around each vertex (buildStars)
+    std::vector<std::uint32_t> scratchPix_;        ///< star pixels during a relocation trial
+    std::vector<int> scratchOwner_;                ///< their triangles
 };
 
 }  // namespace riemesh::imaging::detail

@@ -44,3 +44,32 @@ TEST(DataDependent, NoRoundsKeepsTheMesh) {
     EXPECT_EQ(r.mesh.triangles, grid.triangles);
     EXPECT_LT(r.fit.mse, 1e-8);
 }
+
+TEST(DataDependent, RelocationLowersTheErrorAndKeepsTheRectangle) {
+    imaging::ImageValues img;
+    img.width = 48, img.height = 40, img.channels = 1;
+    img.data.resize(48 * 40);
+    for (int r = 0; r < 40; ++r)
+        for (int c = 0; c < 48; ++c) img.at(r, c, 0) = float(20 + 3 * c + 0.05 * (c - 24) * (r - 20) + ((c + 0.5 * r > 30) ? 90 : 0));
+    const core::TriMesh grid = imaging::rectangleGridMesh(48, 40, 7, 6);
+    imaging::DataDependentOptions still;
+    still.flipRounds = 2;
+    imaging::DataDependentOptions moving = still;
+    moving.relocationPasses = 3;
+    const auto a = imaging::improveForImage(grid, img, still);
+    const auto b = imaging::improveForImage(grid, img, moving);
+    EXPECT_EQ(a.moves, 0u);
+    EXPECT_GT(b.moves, 0u);
+    EXPECT_LT(b.fit.mse, a.fit.mse);
+    EXPECT_TRUE(core::checkMesh(b.mesh).ok()) << core::checkMesh(b.mesh).summary();
+    EXPECT_EQ(b.mesh.vertexCount(), grid.vertexCount());
+    double area = 0;
+    for (std::size_t t = 0; t < b.mesh.triangleCount(); ++t) area += 0.5 * b.mesh.doubleArea(t);
+    EXPECT_NEAR(area, 47.0 * 39.0, 1e-6);
+    for (std::size_t v = 0; v < grid.vertexCount(); ++v) {
+        const core::Point2 p = grid.vertices[v], q = b.mesh.vertices[v];
+        const bool onX = p.x() == 0 || p.x() == 47, onY = p.y() == 0 || p.y() == 39;
+        if (onX) EXPECT_EQ(q.x(), p.x());  // side vertices slide along their side, corners stay
+        if (onY) EXPECT_EQ(q.y(), p.y());
+    }
+}

@@ -6,6 +6,9 @@
 ///
 ///   bench_image [IMAGE] [--benchmark_...]   Google Benchmark run (counters: PSNR_dB, vertices, peakMB)
 ///   bench_image --table [IMAGE]             markdown table (density x metric x fit), also the grid baseline
+///   bench_image --one PERCENT [IMAGE] [--kind K] [--fit l2|interpolate] [--insert-fraction F]
+///               [--batch F] [--relocate N] [--step PX] [--flip-rounds N] [--spacing PX]
+///                                           one run with PSNR and the time of each stage
 
 #include "riemesh/imaging/approximation.hpp"
 #include "riemesh/imaging/grid_mesh.hpp"
@@ -19,6 +22,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -56,6 +60,42 @@ Run runPipeline(double density, const std::string& kind, imaging::FitMethod fit)
     run.vertices = r.mesh.vertexCount();
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return run;
+}
+
+/// Parses `--one` runs: the pipeline's tuning options from the command line, stage timings out.
+int one(int argc, char** argv) {
+    double density = 2;
+    std::string kind = "structure";
+    imaging::ImageApproximationOptions o;
+    for (int i = 1; i + 1 < argc; ++i) {
+        const std::string a = argv[i];
+        const char* v = argv[i + 1];
+        if (a == "--one") density = std::atof(v);
+        else if (a == "--kind") kind = v;
+        else if (a == "--fit") o.fit = std::string(v) == "interpolate" ? imaging::FitMethod::Interpolate : imaging::FitMethod::LeastSquares;
+        else if (a == "--insert-fraction") o.insertFraction = std::atof(v);
+        else if (a == "--batch") o.insertBatchFraction = std::atof(v);
+        else if (a == "--relocate") o.relocationPasses = std::atoi(v);
+        else if (a == "--step") o.relocationStepPx = std::atof(v);
+        else if (a == "--flip-rounds") o.flipRounds = std::atoi(v);
+        else if (a == "--boundary") o.boundarySpacingFactor = std::atof(v);
+        else if (a == "--spacing") o.samplingSpacingPx = std::atoi(v);
+        else continue;
+        ++i;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const imaging::ImageValues img = imaging::toImageValues(imaging::readImage(gImage));
+    const double read = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    o.vertices = std::size_t(std::lround(density / 100.0 * double(img.pixelCount())));
+    o.metric.kind = imaging::imageMetricKindFromName(kind);
+    const auto r = imaging::approximateImage(img, o);
+    const auto& t = r.timings;
+    std::printf("%.1f %% %s: %zu vertices, PSNR %.2f dB (before improve %.2f), SSIM %.4f, %zu flips\n", density,
+                kind.c_str(), r.mesh.vertexCount(), r.psnr, r.psnrBeforeImprove, r.ssim, r.flips);
+    std::printf("seconds: read %.3f metric %.3f sampling %.3f triangulation %.3f fit %.3f improve %.3f render %.3f "
+                "total %.3f; peak %.0f MB\n",
+                read, t.metric, t.sampling, t.triangulation, t.fit, t.improve, t.render, read + t.total(), peakMB());
+    return 0;
 }
 
 /// Uniform grid with least-squares values (the lower reference).
@@ -103,12 +143,15 @@ int table() {
 
 int main(int argc, char** argv) {
     std::vector<char*> rest;
-    bool wantTable = false;
+    bool wantTable = false, wantOne = false;
     for (int i = 0; i < argc; ++i) {
         if (std::strcmp(argv[i], "--table") == 0) wantTable = true;
+        else if (std::strcmp(argv[i], "--one") == 0) wantOne = true, ++i;
+        else if (wantOne && argv[i][0] == '-') ++i;  // option value
         else if (i > 0 && argv[i][0] != '-') gImage = argv[i];
         else rest.push_back(argv[i]);
     }
+    if (wantOne) return one(argc, argv);
     if (wantTable) return table();
     for (double d : kDensities)
         for (const std::string& k : kKinds)

@@ -12,8 +12,14 @@
 ///    `minDoubleAreaPx2`) lowers the squared error of its two triangles by more than
 ///    `minGain` (vertex values fixed) is flipped, flipped edges requeue their neighbours; then the
 ///    values are refitted. Stops when a round flips nothing or after `flipRounds` rounds.
-/// Boundary edges are never flipped and vertices never move, so a mesh that covers the pixel
-/// rectangle keeps covering it.
+/// 4. Relocation passes (optional, `relocationPasses` > 0): every vertex in turn takes a step down
+///    the gradient of its star's squared error (its own values re-optimised in closed form, or
+///    with the interpolating fit resampled from the image at the new position; a
+///    step of at most `relocationStepPx`, halved twice if it does not gain), corners fixed, side
+///    vertices sliding along their side, no star triangle below `minDoubleAreaPx2`; then the
+///    edges are swept for gaining flips and the values refitted.
+/// Boundary edges are never flipped and boundary vertices never leave their side, so a mesh that
+/// covers the pixel rectangle keeps covering it.
 
 #include "riemesh/core/trimesh.hpp"
 #include "riemesh/imaging/approximation.hpp"
@@ -32,6 +38,8 @@ struct DataDependentOptions {
     double minDoubleAreaPx2 = 0.05;///< smallest twice-area of a triangle a flip or split may create, pixels^2
     std::size_t insertVertices = 0;    ///< vertices to add by error-driven insertion
     double insertBatchFraction = 0.15; ///< batch size as a fraction of the current vertex count
+    int relocationPasses = 0;          ///< vertex relocation passes after the flips; 0 = vertices never move
+    double relocationStepPx = 1.0;     ///< largest relocation step, pixels
 };
 
 enum class DataDependentStop {
@@ -45,7 +53,8 @@ struct DataDependentResult {
     FitResult fit;                 ///< final values and error
     std::size_t flips = 0;         ///< accepted flips, all rounds and batches
     std::size_t inserted = 0;      ///< vertices inserted
-    std::vector<double> mseHistory;  ///< MSE after the initial fit, each insertion batch and each flip round
+    std::size_t moves = 0;         ///< accepted vertex relocations, all passes
+    std::vector<double> mseHistory;  ///< MSE after the initial fit, each insertion batch, flip round and relocation pass
     DataDependentStop stop = DataDependentStop::NoFlips;
 };
 

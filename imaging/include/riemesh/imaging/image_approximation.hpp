@@ -33,14 +33,17 @@ struct ImageApproximationOptions {
     FitMethod fit = FitMethod::LeastSquares;
     /// Share of the budget left to error-driven insertion (0 = every vertex from the metric sampling).
     double insertFraction = 0.4;
-    int flipRounds = 4;                  ///< data-dependent flip rounds (0 = keep the Delaunay connectivity)
-    int samplingSpacingPx = 2;           ///< node spacing of the sampling grid, pixels (1 = every pixel)
+    int flipRounds = 2;                  ///< data-dependent flip rounds (0 = keep the Delaunay connectivity)
+    double insertBatchFraction = 0.15;   ///< insertion batch, fraction of the current vertex count
+    int relocationPasses = 3;            ///< vertex relocation passes after the flips (0 = vertices stay)
+    double relocationStepPx = 1.0;       ///< largest relocation step, pixels
+    int samplingSpacingPx = 4;           ///< node spacing of the sampling grid, pixels (1 = every pixel)
     double boundarySpacingFactor = 1.0;  ///< boundary point spacing relative to sqrt(pixels / sampled vertices)
     /// Called with a stage name as each stage starts ("metric", "sampling", ...); may be empty.
     std::function<void(const std::string&)> progress;
 };
 
-/// Seconds spent in each stage.
+/// Seconds spent in each stage (the first fit runs inside improve; `fit` stays 0).
 struct ImageApproximationTimings {
     double metric = 0, sampling = 0, triangulation = 0, fit = 0, improve = 0, render = 0;
     double total() const { return metric + sampling + triangulation + fit + improve + render; }
@@ -56,6 +59,7 @@ struct ImageApproximationResult {
     std::size_t sampledVertices = 0;   ///< vertices from the metric sampling (boundary included)
     std::size_t insertedVertices = 0;  ///< vertices from error-driven insertion
     std::size_t flips = 0;             ///< data-dependent flips
+    std::size_t relocations = 0;       ///< accepted vertex moves
     double meanAnisotropy = 1;         ///< of the metric (sqrt(l2/l1), mean over pixels)
     ImageApproximationTimings timings;
 };

@@ -1,0 +1,112 @@
+// `riemesh image` and `riemesh metric`: default outputs, and bad input (exit 1, one clear line,
+// no output files).
+#include "run_cli.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+using riemesh::test::runCli;
+using riemesh::test::scratchDir;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Writes a binary PGM (P5, 8-bit) of w x h pixels: a tilted edge with a ramp, so the metric has structure.
+void writePgm(const std::string& path, int w, int h) {
+    std::ofstream f(path, std::ios::binary);
+    f << "P5\n" << w << " " << h << "\n255\n";
+    for (int r = 0; r < h; ++r)
+        for (int c = 0; c < w; ++c) f.put(char((c + 0.6 * r > 0.5 * w ? 180 : 40) + (r % 16)));
+}
+
+/// Names of the files in `dir`, sorted.
+std::vector<std::string> filesIn(const std::string& dir) {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+std::size_t lineCount(const std::string& s) { return std::size_t(std::count(s.begin(), s.end(), '\n')); }
+
+/// Runs a failing command in a directory holding only `keep`: exit 1, one line on stderr naming
+/// `mention`, nothing written.
+void expectCleanFailure(const std::string& args, const std::string& dir, const std::vector<std::string>& keep,
+                        const std::string& mention) {
+    const auto r = runCli(args, dir);
+    EXPECT_EQ(r.status, 1) << args << "\n" << r.out << r.err;
+    EXPECT_EQ(lineCount(r.err), 1u) << args << ":\n" << r.err;
+    EXPECT_NE(r.err.find(mention), std::string::npos) << args << ":\n" << r.err;
+    EXPECT_EQ(filesIn(dir), keep) << args;
+}
+
+}  // namespace
+
+TEST(CliImage, DefaultsWriteSvgRenderingAndReportNextToTheInput) {
+    const std::string d = scratchDir("cli_image");
+    writePgm(d + "/edge.pgm", 48, 40);
+    const auto r = runCli("image edge.pgm -n 60 -q", d);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("PSNR"), std::string::npos) << r.out;
+    EXPECT_EQ(filesIn(d), (std::vector<std::string>{"edge.pgm", "edge.render.png", "edge.report.json", "edge.svg"}));
+    std::ifstream svg(d + "/edge.svg");
+    const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("<svg"), std::string::npos);
+    std::ifstream report(d + "/edge.report.json");
+    const std::string json((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+    EXPECT_NE(json.find("psnr"), std::string::npos) << json;
+    std::ifstream png(d + "/edge.render.png", std::ios::binary);
+    char sig[4] = {};
+    png.read(sig, 4);
+    EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+    fs::remove_all(d);
+}
+
+TEST(CliImage, OutdirReceivesTheDefaultOutputs) {
+    const std::string d = scratchDir("cli_image");
+    writePgm(d + "/edge.pgm", 32, 32);
+    fs::create_directory(d + "/out");
+    const auto r = runCli("image edge.pgm --density 5 --outdir out -q", d);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(filesIn(d + "/out"), (std::vector<std::string>{"edge.render.png", "edge.report.json", "edge.svg"}));
+    fs::remove_all(d);
+}
+
+TEST(CliImage, BadInputExitsOneWithOneLineAndNoOutputs) {
+    const std::string d = scratchDir("cli_image");
+    writePgm(d + "/edge.pgm", 20, 10);
+    writePgm(d + "/dot.pgm", 1, 1);
+    { std::ofstream(d + "/text.png") << "this is not an image\n"; }
+    const std::vector<std::string> keep{"dot.pgm", "edge.pgm", "text.png"};
+    expectCleanFailure("image edge.pgm -n 201", d, keep, "vertex budget");
+    expectCleanFailure("image edge.pgm -n 2", d, keep, "vertex budget");
+    expectCleanFailure("image missing.png", d, keep, "missing.png");
+    expectCleanFailure("image text.png", d, keep, "text.png");
+    expectCleanFailure("image dot.pgm -n 3", d, keep, "dot.pgm");
+    fs::remove_all(d);
+}
+
+TEST(CliMetric, WritesTheTensorArrayAndThePicture) {
+    const std::string d = scratchDir("cli_metric");
+    writePgm(d + "/edge.pgm", 30, 20);
+    const auto r = runCli("metric edge.pgm --kind structure -o m.npy --png glyphs.png", d);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(filesIn(d), (std::vector<std::string>{"edge.pgm", "glyphs.png", "m.npy"}));
+    std::ifstream npy(d + "/m.npy", std::ios::binary);
+    const std::string head((std::istreambuf_iterator<char>(npy)), std::istreambuf_iterator<char>());
+    EXPECT_NE(head.find("(20, 30, 3)"), std::string::npos) << head.substr(0, 120);
+    fs::remove_all(d);
+}
+
+TEST(CliMetric, BadInputExitsOneWithOneLineAndNoOutputs) {
+    const std::string d = scratchDir("cli_metric");
+    { std::ofstream(d + "/text.png") << "this is not an image\n"; }
+    const std::vector<std::string> keep{"text.png"};
+    expectCleanFailure("metric missing.png -o m.npy", d, keep, "missing.png");
+    expectCleanFailure("metric text.png -o m.npy --png g.png", d, keep, "text.png");
+    fs::remove_all(d);
+}
