@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
-#include <unordered_map>
 
 namespace riemesh::core {
 
@@ -19,17 +18,48 @@ double angleDeg(const Point2& u, const Point2& v, const Tensor2& m) {
     return std::acos(std::clamp(m.dot(u, v) / (nu * nv), -1.0, 1.0)) * 180.0 / M_PI;
 }
 
-double percentile(const std::vector<double>& sorted, double p) {
-    if (sorted.empty()) return 0;
-    const double pos = p * double(sorted.size() - 1);
+/// Percentile p of `values` (linear interpolation between order statistics), in O(n):
+/// partially reorders `values`.
+double percentile(std::vector<double>& values, double p) {
+    if (values.empty()) return 0;
+    const double pos = p * double(values.size() - 1);
     const std::size_t i = std::size_t(pos);
     const double f = pos - double(i);
-    return i + 1 < sorted.size() ? (1 - f) * sorted[i] + f * sorted[i + 1] : sorted[i];
+    std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(i), values.end());
+    const double lo = values[i];
+    if (i + 1 >= values.size() || f == 0) return lo;
+    const double hi = *std::min_element(values.begin() + std::ptrdiff_t(i) + 1, values.end());
+    return (1 - f) * lo + f * hi;
 }
 
-std::uint64_t edgeKey(int a, int b) {
-    if (a > b) std::swap(a, b);
-    return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+/// Calls f(a, b, uses) once per undirected edge of the mesh, uses = number of triangles
+/// (1 on the boundary, 2 inside; more for a non-manifold edge counts as 2), without hashing:
+/// half-edges are bucketed by their origin and each is matched with its reverse.
+template <class F>
+void forEachEdge(const TriMesh& mesh, F&& f) {
+    const std::size_t nv = mesh.vertices.size();
+    std::vector<std::uint32_t> start(nv + 1, 0), targets(mesh.triangles.size() * 3);
+    for (const auto& t : mesh.triangles)
+        for (int v : t) ++start[std::size_t(v) + 1];
+    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) targets[fill[std::size_t(t[k])]++] = std::uint32_t(t[(k + 1) % 3]);
+    auto has = [&](std::uint32_t from, std::uint32_t to) {
+        for (std::uint32_t i = start[from]; i < start[from + 1]; ++i)
+            if (targets[i] == to) return true;
+        return false;
+    };
+    for (std::uint32_t a = 0; a < nv; ++a)
+        for (std::uint32_t i = start[a]; i < start[a + 1]; ++i) {
+            const std::uint32_t b = targets[i];
+            // Skip repeats of the same directed edge (non-manifold input) after the first.
+            bool repeat = false;
+            for (std::uint32_t j = start[a]; j < i && !repeat; ++j) repeat = targets[j] == b;
+            if (repeat) continue;
+            const bool reverse = has(b, a);
+            if (a < b || !reverse) f(int(a), int(b), reverse ? 2 : 1);
+        }
 }
 
 }  // namespace
@@ -61,13 +91,10 @@ Distribution distributionOf(std::vector<double> values, int bins, double lo, dou
     Distribution d;
     std::erase_if(values, [](double v) { return !std::isfinite(v); });
     if (values.empty()) return d;
-    std::sort(values.begin(), values.end());
-    d.min = values.front();
-    d.max = values.back();
+    const auto [mn, mx] = std::minmax_element(values.begin(), values.end());
+    d.min = *mn;
+    d.max = *mx;
     d.mean = std::accumulate(values.begin(), values.end(), 0.0) / double(values.size());
-    d.p05 = percentile(values, 0.05);
-    d.p50 = percentile(values, 0.5);
-    d.p95 = percentile(values, 0.95);
     if (lo == hi) {
         lo = d.min;
         hi = d.max > d.min ? d.max : d.min + 1;
@@ -80,6 +107,9 @@ Distribution distributionOf(std::vector<double> values, int bins, double lo, dou
         const auto b = std::size_t(std::clamp(f * double(d.histogram.size()), 0.0, double(d.histogram.size() - 1)));
         ++d.histogram[b];
     }
+    d.p05 = percentile(values, 0.05);
+    d.p50 = percentile(values, 0.5);
+    d.p95 = percentile(values, 0.95);
     return d;
 }
 
@@ -88,22 +118,17 @@ QualityReport measureQuality(const TriMesh& mesh, const MetricField* metric, con
     r.vertices = mesh.vertices.size();
     r.triangleCount = mesh.triangles.size();
     r.triangles.reserve(mesh.triangles.size());
-    // Undirected edges, counted by the triangles that use them (1 = boundary edge).
-    std::unordered_map<std::uint64_t, int> edgeUse;
-    edgeUse.reserve(mesh.triangles.size() * 2);
     for (const auto& tri : mesh.triangles) {
         const Point2 &a = mesh.vertices[std::size_t(tri[0])], &b = mesh.vertices[std::size_t(tri[1])],
                      &c = mesh.vertices[std::size_t(tri[2])];
         const Tensor2 m = metric ? metric->at((a + b + c) / 3.0) : Tensor2::identity();
         r.triangles.push_back(triangleQuality(a, b, c, m));
-        for (int k = 0; k < 3; ++k) ++edgeUse[edgeKey(tri[k], tri[(k + 1) % 3])];
     }
     std::vector<int> valence(mesh.vertices.size(), 0);
     std::vector<char> onBoundary(mesh.vertices.size(), 0);
-    r.edgeLengths.reserve(edgeUse.size());
+    r.edgeLengths.reserve(mesh.triangles.size() * 3 / 2 + 16);
     std::size_t near = 0;
-    for (const auto& [key, uses] : edgeUse) {
-        const int a = int(key >> 32), b = int(key & 0xffffffffu);
+    forEachEdge(mesh, [&](int a, int b, int uses) {
         ++valence[std::size_t(a)];
         ++valence[std::size_t(b)];
         if (uses == 1) onBoundary[std::size_t(a)] = onBoundary[std::size_t(b)] = 1;
@@ -111,10 +136,11 @@ QualityReport measureQuality(const TriMesh& mesh, const MetricField* metric, con
         const double len = metric ? integratedLength(*metric, p, q, o.edgeSamples) : (q - p).norm();
         r.edgeLengths.push_back(len);
         if (len >= o.targetLength / std::sqrt(2.0) && len <= o.targetLength * std::sqrt(2.0)) ++near;
-    }
-    r.edges = edgeUse.size();
+    });
+    r.edges = r.edgeLengths.size();
     r.shareEdgesNearTarget = r.edges ? double(near) / double(r.edges) : 0;
     std::vector<double> q, amin, amax, re, val;
+    for (auto* v : {&q, &amin, &amax, &re}) v->reserve(r.triangles.size());
     for (const auto& t : r.triangles) {
         q.push_back(t.q);
         amin.push_back(t.minAngleDeg);

@@ -1,0 +1,103 @@
+#pragma once
+/// \file smoothing.hpp
+/// ODT and CPT vertex smoothing, isotropic or in a metric (DESIGN.md 2.7, seed deck *Remeshing*).
+///
+/// Each triangle T is measured under one tensor M_T, the metric at its centroid (identity
+/// without a metric); |T|_M = |T| sqrt(det M_T) is its area and |e|_M its edge lengths in M_T.
+///
+/// - **ODT** (optimal Delaunay triangulation, Chen 2004): the energy is the L1 error of the
+///   piecewise-linear interpolant of u(x) = |x|^2_M, which per triangle is
+///   E_T = |T|_M (|e1|^2_M + |e2|^2_M + |e3|^2_M) / 12. With fixed connectivity, the
+///   position of an interior vertex that minimises the energy of its star is the
+///   area-weighted average of the (metric) circumcentres of its triangles; the smoother moves
+///   each vertex there (Gauss-Seidel).
+/// - **CPT** (centroidal patch triangulation): the energy is sum over vertices i of
+///   integral over the star of i of |x - p_i|^2_M dx; triangle by triangle this is
+///   E_T = 5 |T|_M (sum |e|^2_M) / 12 (five times the ODT energy: the identity
+///   sum_{v in T} int_T |x - p_v|^2 = |T| sum|e|^2 (1/12 + 1/3)). The smoother moves each vertex
+///   to the area-weighted average of its triangles' centroids.
+///
+/// Every move is guarded: a move that would invert a triangle of the star or raise the star's
+/// energy is halved (up to maxBacktracks times) and dropped if it still fails, so the energy
+/// never increases and no triangle is ever inverted. Corners never move; curve vertices
+/// (boundary and feature curves) only slide along their curve (the tangential part of the
+/// move); see mesh_topology.hpp.
+
+#include "riemesh/core/metric_field.hpp"
+#include "riemesh/core/trimesh.hpp"
+#include "riemesh/refine/mesh_topology.hpp"
+#include "riemesh/refine/optimize_stop.hpp"
+
+#include <cstddef>
+#include <vector>
+
+namespace riemesh::refine {
+
+enum class SmoothingMethod {
+    Odt,  ///< area-weighted circumcentres
+    Cpt,  ///< area-weighted centroids
+};
+
+struct SmoothingOptions {
+    SmoothingMethod method = SmoothingMethod::Odt;
+    int maxIterations = 10;            ///< sweeps over all vertices
+    double relativeTolerance = 1e-7;   ///< Converged when a sweep lowers the energy by less than this fraction; 0 = never
+    bool slideCurveVertices = true;    ///< let boundary / feature-curve vertices slide along their curve
+    bool flips = true;                 ///< after each sweep, flip the edges whose flip lowers the energy (metric Delaunay)
+    int maxBacktracks = 5;             ///< halvings of a move that inverts a triangle or raises the energy
+    TopologyOptions topology;          ///< corner detection
+};
+
+struct SmoothingResult {
+    OptimizeStop stop = OptimizeStop::MaxIterations;
+    int iterations = 0;            ///< sweeps done
+    /// energies[0] before the first sweep, energies[i] after sweep i (metric area x metric length^2).
+    std::vector<double> energies;
+    std::size_t moves = 0;         ///< accepted vertex moves, all sweeps
+    std::size_t rejected = 0;      ///< moves dropped (inversion or energy rise even after backtracking)
+    std::size_t flips = 0;         ///< energy-lowering flips, all sweeps
+    double lastMaxMove = 0;        ///< largest vertex displacement of the last sweep, physical units
+};
+
+/// ODT energy of triangle abc under the constant tensor m: |T|_M sum|e|^2_M / 12 (0 if inverted).
+double odtTriangleEnergy(const Point2& a, const Point2& b, const Point2& c, const core::Tensor2& m);
+/// CPT energy of triangle abc: sum over its corners v of int_T |x - v|^2_M dx = 5 odtTriangleEnergy.
+double cptTriangleEnergy(const Point2& a, const Point2& b, const Point2& c, const core::Tensor2& m);
+/// Circumcentre of abc in the constant metric m (equidistant from a, b, c in |.|_m);
+/// the centroid when abc is degenerate.
+Point2 metricCircumcentre(const Point2& a, const Point2& b, const Point2& c, const core::Tensor2& m);
+/// Total energy of a mesh for the method (metric nullptr = Euclidean).
+double smoothingEnergy(const HalfEdgeMesh& mesh, const core::MetricField* metric, SmoothingMethod method);
+double smoothingEnergy(const core::TriMesh& mesh, const core::MetricField* metric, SmoothingMethod method);
+
+/// Step-wise smoothing of a HalfEdgeMesh (which must outlive it).
+class Smoother {
+public:
+    Smoother(HalfEdgeMesh& mesh, const core::MetricField* metric, const SmoothingOptions& options = {});
+    /// Measures the starting energy; run() and the first step() call it when needed.
+    void init();
+    /// One sweep (vertex moves, then flips if enabled); returns false when already done.
+    bool step();
+    bool done() const { return done_; }
+    /// Steps until done.
+    const SmoothingResult& run();
+    const SmoothingResult& result() const { return result_; }
+
+private:
+    /// Moves vertex v (guarded); returns the displacement (0 when it did not move).
+    double moveVertex(int v);
+    std::size_t flipSweep();
+
+    HalfEdgeMesh& mesh_;
+    const core::MetricField* metric_;
+    SmoothingOptions options_;
+    SmoothingResult result_;
+    bool initialised_ = false;
+    bool done_ = false;
+};
+
+/// One-shot smoothing of a mesh in place (see Smoother). Throws core::InputError when the
+/// mesh is invalid (core::validateMesh, unreferenced vertices allowed).
+SmoothingResult smoothMesh(core::TriMesh& mesh, const core::MetricField* metric, const SmoothingOptions& options = {});
+
+}  // namespace riemesh::refine

@@ -1,0 +1,102 @@
+#include "riemesh/refine/edge_flips.hpp"
+
+#include "optimize_detail.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace riemesh::refine {
+
+using detail::metricAt;
+using detail::positiveTriangle;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// The quad of edge h: a -> b with apex c on the left and d on the right.
+struct Quad {
+    int a, b, c, d;
+};
+
+Quad quadOf(const HalfEdgeMesh& m, int h) {
+    return {m.origin(h), m.target(h), m.origin(HalfEdgeMesh::prev(h)), m.origin(HalfEdgeMesh::prev(m.twin(h)))};
+}
+
+double pairMinQuality(const Point2& p0, const Point2& p1, const Point2& p2, const Point2& q0, const Point2& q1,
+                      const Point2& q2, const core::MetricField* metric) {
+    const double a = core::triangleQuality(p0, p1, p2, detail::triangleMetric(metric, p0, p1, p2)).q;
+    const double b = core::triangleQuality(q0, q1, q2, detail::triangleMetric(metric, q0, q1, q2)).q;
+    return std::min(a, b);
+}
+
+bool valenceFlipWanted(const HalfEdgeMesh& m, int h, const core::MetricField* metric, const FlipOptions& o) {
+    const Quad q = quadOf(m, h);
+    const int va = m.valence(q.a), vb = m.valence(q.b), vc = m.valence(q.c), vd = m.valence(q.d);
+    const int ia = idealValence(m, q.a), ib = idealValence(m, q.b), ic = idealValence(m, q.c),
+              id = idealValence(m, q.d);
+    auto sq = [](int x) { return x * x; };
+    const int before = sq(va - ia) + sq(vb - ib) + sq(vc - ic) + sq(vd - id);
+    const int after = sq(va - 1 - ia) + sq(vb - 1 - ib) + sq(vc + 1 - ic) + sq(vd + 1 - id);
+    if (after >= before) return false;
+    const Point2 &pa = m.position(q.a), &pb = m.position(q.b), &pc = m.position(q.c), &pd = m.position(q.d);
+    const double oldQ = pairMinQuality(pa, pb, pc, pb, pa, pd, metric);
+    const double newQ = pairMinQuality(pa, pd, pc, pd, pb, pc, metric);
+    return newQ >= o.valenceQualityRatio * oldQ;
+}
+
+}  // namespace
+
+bool violatesMetricDelaunay(const HalfEdgeMesh& m, int h, const core::MetricField* metric) {
+    if (m.twin(h) < 0 || m.isConstrained(h)) return false;
+    const Quad q = quadOf(m, h);
+    const Point2 &pa = m.position(q.a), &pb = m.position(q.b), &pc = m.position(q.c), &pd = m.position(q.d);
+    const core::Tensor2 t = metricAt(metric, 0.5 * (pa + pb));
+    // Map by the Cholesky factor R (M = R^T R, det R > 0: orientation kept, |Rv| = |v|_M)
+    // and take the Euclidean in-circle determinant; positive when d is inside circle abc.
+    const double r11 = std::sqrt(t.m11), r12 = t.m12 / r11, r22 = std::sqrt(std::max(t.m22 - r12 * r12, 0.0));
+    auto map = [&](const Point2& v) { return Point2(r11 * v.x() + r12 * v.y(), r22 * v.y()); };
+    const Point2 ad = map(pa - pd), bd = map(pb - pd), cd = map(pc - pd);
+    const double la = ad.squaredNorm(), lb = bd.squaredNorm(), lc = cd.squaredNorm();
+    const double det = ad.x() * (bd.y() * lc - lb * cd.y()) - ad.y() * (bd.x() * lc - lb * cd.x()) +
+                       la * (bd.x() * cd.y() - bd.y() * cd.x());
+    const double scale = std::max({la, lb, lc});
+    return det > 1e-12 * scale * scale;
+}
+
+int idealValence(const HalfEdgeMesh& m, int v) {
+    if (!m.onBoundary(v)) return 6;
+    double angle = 0;
+    m.forEachOutgoing(v, [&](int h) {
+        const Point2 u = m.position(m.target(h)) - m.position(v);
+        const Point2 w = m.position(m.target(HalfEdgeMesh::next(h))) - m.position(v);
+        angle += std::atan2(u.x() * w.y() - u.y() * w.x(), u.dot(w));
+    });
+    return std::max(2, int(std::lround(angle * 180 / kPi / 60.0)) + 1);
+}
+
+FlipResult flipEdges(HalfEdgeMesh& m, const core::MetricField* metric, const FlipOptions& o) {
+    FlipResult r;
+    r.stop = OptimizeStop::MaxIterations;
+    for (int sweep = 0; sweep < o.maxSweeps; ++sweep) {
+        std::size_t flips = 0;
+        detail::forEachFlippable(m, [&](int h) {
+            const bool wanted = o.criterion == FlipCriterion::MetricDelaunay ? violatesMetricDelaunay(m, h, metric)
+                                                                             : valenceFlipWanted(m, h, metric, o);
+            if (wanted && m.canFlip(h) && m.flip(h)) ++flips;
+        });
+        r.flips += flips;
+        r.sweeps = sweep + 1;
+        if (flips == 0) {
+            r.stop = OptimizeStop::Converged;
+            break;
+        }
+    }
+    return r;
+}
+
+FlipResult flipEdges(core::TriMesh& mesh, const core::MetricField* metric, const FlipOptions& options) {
+    return detail::editInPlace(mesh, options.topology, [&](HalfEdgeMesh& m) { return flipEdges(m, metric, options); });
+}
+
+}  // namespace riemesh::refine

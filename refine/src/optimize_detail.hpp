@@ -1,0 +1,56 @@
+#pragma once
+/// \file optimize_detail.hpp
+/// Private helpers of the optimisation steps: the metric at a point (nullptr = Euclidean),
+/// orientation tests, edge loops, and running a HalfEdgeMesh step on a TriMesh in place.
+
+#include "riemesh/core/mesh_quality.hpp"
+#include "riemesh/core/metric_field.hpp"
+#include "riemesh/refine/mesh_topology.hpp"
+
+#include <cmath>
+
+namespace riemesh::refine::detail {
+
+using core::Point2;
+using core::Tensor2;
+
+/// The metric at p, the identity when there is no metric.
+inline Tensor2 metricAt(const core::MetricField* m, const Point2& p) { return m ? m->at(p) : Tensor2::identity(); }
+
+/// The metric of triangle abc: taken at its centroid.
+inline Tensor2 triangleMetric(const core::MetricField* m, const Point2& a, const Point2& b, const Point2& c) {
+    return m ? m->at((a + b + c) / 3.0) : Tensor2::identity();
+}
+
+/// Metric length of segment pq (integrated over `samples` pieces; Euclidean without a metric).
+inline double metricLength(const core::MetricField* m, const Point2& p, const Point2& q, int samples) {
+    return m ? core::integratedLength(*m, p, q, samples) : (q - p).norm();
+}
+
+/// Strictly positive orientation, with a tolerance relative to the triangle's size.
+inline bool positiveTriangle(const Point2& a, const Point2& b, const Point2& c) {
+    const double scale = (b - a).squaredNorm() + (c - b).squaredNorm() + (a - c).squaredNorm();
+    return core::orient2d(a, b, c) > 1e-12 * scale;
+}
+
+/// Calls f(h) once for every interior, unconstrained edge (h the half-edge with the smaller
+/// index); f may flip the edge (later edges are still visited by slot).
+template <class F>
+void forEachFlippable(const HalfEdgeMesh& m, F&& f) {
+    for (int h = 0; h < 3 * m.triangleSlots(); ++h) {
+        if (!m.triangleAlive(h / 3)) continue;
+        const int g = m.twin(h);
+        if (g > h && !m.isConstrained(h)) f(h);
+    }
+}
+
+/// Builds a HalfEdgeMesh of `mesh` (validating it), runs step on it and writes the result back.
+template <class F>
+auto editInPlace(core::TriMesh& mesh, const TopologyOptions& topology, F&& step) {
+    HalfEdgeMesh he(mesh, topology);
+    auto result = step(he);
+    mesh = he.toTriMesh();
+    return result;
+}
+
+}  // namespace riemesh::refine::detail

@@ -1,0 +1,200 @@
+#include "riemesh/refine/smoothing.hpp"
+
+#include "optimize_detail.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace riemesh::refine {
+
+using detail::positiveTriangle;
+using detail::triangleMetric;
+
+namespace {
+
+/// Area in the metric times the offset of the metric circumcentre from a:
+/// |T|_M (c - a), bounded even when abc is nearly flat. Returns |T|_M in `weight`.
+Point2 weightedCircumOffset(const Point2& a, const Point2& b, const Point2& c, const core::Tensor2& m,
+                            double& weight) {
+    const Point2 u = b - a, w = c - a;
+    const double cross = u.x() * w.y() - u.y() * w.x();
+    const double sdet = std::sqrt(std::max(m.det(), 0.0));
+    weight = 0.5 * cross * sdet;
+    // Solve [u^T M; w^T M] x = [|u|^2_M; |w|^2_M] / 2 by the adjugate: det = det(M) cross.
+    const Point2 mu = m.apply(u), mw = m.apply(w);
+    const double ru = 0.5 * m.quad(u), rw = 0.5 * m.quad(w);
+    const Point2 adjRhs(mw.y() * ru - mu.y() * rw, -mw.x() * ru + mu.x() * rw);
+    // weight * x = 0.5 cross sdet * adjRhs / (det(M) cross) = adjRhs / (2 sdet)
+    return sdet > 0 ? Point2(adjRhs / (2 * sdet)) : Point2(0, 0);
+}
+
+}  // namespace
+
+double odtTriangleEnergy(const Point2& a, const Point2& b, const Point2& c, const core::Tensor2& m) {
+    const double area = 0.5 * core::orient2d(a, b, c) * std::sqrt(std::max(m.det(), 0.0));
+    if (!(area > 0)) return 0;
+    return area * (m.quad(b - a) + m.quad(c - b) + m.quad(a - c)) / 12.0;
+}
+
+double cptTriangleEnergy(const Point2& a, const Point2& b, const Point2& c, const core::Tensor2& m) {
+    return 5.0 * odtTriangleEnergy(a, b, c, m);
+}
+
+Point2 metricCircumcentre(const Point2& a, const Point2& b, const Point2& c, const core::Tensor2& m) {
+    double w = 0;
+    const Point2 off = weightedCircumOffset(a, b, c, m, w);
+    if (!(std::abs(w) > 0)) return (a + b + c) / 3.0;
+    return a + off / w;
+}
+
+double smoothingEnergy(const HalfEdgeMesh& mesh, const core::MetricField* metric, SmoothingMethod method) {
+    double e = 0;
+    for (int t = 0; t < mesh.triangleSlots(); ++t) {
+        if (!mesh.triangleAlive(t)) continue;
+        const auto& x = mesh.triangle(t);
+        const Point2 &a = mesh.position(x[0]), &b = mesh.position(x[1]), &c = mesh.position(x[2]);
+        e += odtTriangleEnergy(a, b, c, triangleMetric(metric, a, b, c));
+    }
+    return method == SmoothingMethod::Cpt ? 5 * e : e;
+}
+
+double smoothingEnergy(const core::TriMesh& mesh, const core::MetricField* metric, SmoothingMethod method) {
+    double e = 0;
+    for (const auto& x : mesh.triangles) {
+        const Point2 &a = mesh.vertices[std::size_t(x[0])], &b = mesh.vertices[std::size_t(x[1])],
+                     &c = mesh.vertices[std::size_t(x[2])];
+        e += odtTriangleEnergy(a, b, c, triangleMetric(metric, a, b, c));
+    }
+    return method == SmoothingMethod::Cpt ? 5 * e : e;
+}
+
+// ---------------------------------------------------------------- Smoother
+
+Smoother::Smoother(HalfEdgeMesh& mesh, const core::MetricField* metric, const SmoothingOptions& options)
+    : mesh_(mesh), metric_(metric), options_(options) {}
+
+void Smoother::init() {
+    result_ = {};
+    result_.energies.push_back(smoothingEnergy(mesh_, metric_, options_.method));
+    initialised_ = true;
+    done_ = options_.maxIterations <= 0;
+}
+
+double Smoother::moveVertex(int v) {
+    const VertexKind kind = mesh_.kind(v);
+    if (kind == VertexKind::Corner || (kind == VertexKind::Curve && !options_.slideCurveVertices)) return 0;
+    const Point2 p = mesh_.position(v);
+    // The star: triangles (v, b, c), counter-clockwise.
+    thread_local std::vector<std::pair<int, int>> star;
+    star.clear();
+    mesh_.forEachOutgoing(v, [&](int h) { star.emplace_back(mesh_.target(h), mesh_.target(HalfEdgeMesh::next(h))); });
+    double sumW = 0, e0 = 0;
+    Point2 sumOff(0, 0);
+    for (const auto& [b, c] : star) {
+        const Point2 &pb = mesh_.position(b), &pc = mesh_.position(c);
+        const core::Tensor2 m = triangleMetric(metric_, p, pb, pc);
+        double w = 0;
+        if (options_.method == SmoothingMethod::Odt) {
+            sumOff += weightedCircumOffset(p, pb, pc, m, w);
+        } else {
+            w = 0.5 * core::orient2d(p, pb, pc) * std::sqrt(std::max(m.det(), 0.0));
+            sumOff += w * ((pb + pc - 2 * p) / 3.0);
+        }
+        sumW += w;
+        e0 += odtTriangleEnergy(p, pb, pc, m);
+    }
+    if (!(sumW > 0)) return 0;
+    const Point2 d = sumOff / sumW;
+    // Candidate positions along the move, halved on failure.
+    HalfEdgeMesh::CurveNeighbours cn;
+    double ds = 0;
+    if (kind == VertexKind::Curve) {
+        cn = mesh_.curveNeighbours(v);
+        if (cn.second < 0) return 0;
+        const ConstraintCurve& curve = mesh_.curves()[std::size_t(cn.curve)];
+        const double lo = std::min(cn.dsFirst, cn.dsSecond), hi = std::max(cn.dsFirst, cn.dsSecond);
+        ds = std::clamp(d.dot(curve.tangent(cn.s)), 0.9 * lo, 0.9 * hi);
+    }
+    double lambda = 1;
+    for (int k = 0; k <= options_.maxBacktracks; ++k, lambda *= 0.5) {
+        const Point2 q = kind == VertexKind::Curve ? mesh_.curves()[std::size_t(cn.curve)].at(cn.s + lambda * ds)
+                                                   : Point2(p + lambda * d);
+        double e1 = 0;
+        bool ok = true;
+        for (const auto& [b, c] : star) {
+            const Point2 &pb = mesh_.position(b), &pc = mesh_.position(c);
+            if (!positiveTriangle(q, pb, pc)) {
+                ok = false;
+                break;
+            }
+            e1 += odtTriangleEnergy(q, pb, pc, triangleMetric(metric_, q, pb, pc));
+        }
+        if (!ok || !(e1 <= e0)) continue;
+        if (kind == VertexKind::Curve)
+            mesh_.slideOnCurve(v, lambda * ds);
+        else
+            mesh_.setPosition(v, q);
+        ++result_.moves;
+        return (q - p).norm();
+    }
+    ++result_.rejected;
+    return 0;
+}
+
+std::size_t Smoother::flipSweep() {
+    std::size_t flips = 0;
+    detail::forEachFlippable(mesh_, [&](int h) {
+        const int g = mesh_.twin(h);
+        const int a = mesh_.origin(h), b = mesh_.target(h), c = mesh_.origin(HalfEdgeMesh::prev(h)),
+                  d = mesh_.origin(HalfEdgeMesh::prev(g));
+        const Point2 &pa = mesh_.position(a), &pb = mesh_.position(b), &pc = mesh_.position(c),
+                     &pd = mesh_.position(d);
+        if (!positiveTriangle(pa, pd, pc) || !positiveTriangle(pd, pb, pc)) return;
+        const double before = odtTriangleEnergy(pa, pb, pc, triangleMetric(metric_, pa, pb, pc)) +
+                              odtTriangleEnergy(pb, pa, pd, triangleMetric(metric_, pb, pa, pd));
+        const double after = odtTriangleEnergy(pa, pd, pc, triangleMetric(metric_, pa, pd, pc)) +
+                             odtTriangleEnergy(pd, pb, pc, triangleMetric(metric_, pd, pb, pc));
+        if (after < before * (1 - 1e-12) && mesh_.flip(h)) ++flips;
+    });
+    return flips;
+}
+
+bool Smoother::step() {
+    if (!initialised_) init();
+    if (done_) return false;
+    const std::size_t movesBefore = result_.moves;
+    double maxMove = 0;
+    for (int v = 0; v < mesh_.vertexSlots(); ++v)
+        if (mesh_.vertexAlive(v)) maxMove = std::max(maxMove, moveVertex(v));
+    const std::size_t flips = options_.flips ? flipSweep() : 0;
+    result_.flips += flips;
+    result_.lastMaxMove = maxMove;
+    const double before = result_.energies.back();
+    const double now = smoothingEnergy(mesh_, metric_, options_.method);
+    result_.energies.push_back(now);
+    ++result_.iterations;
+    if (result_.moves == movesBefore && flips == 0) {
+        result_.stop = OptimizeStop::Converged;
+        done_ = true;
+    } else if (options_.relativeTolerance > 0 && before - now <= options_.relativeTolerance * before) {
+        result_.stop = OptimizeStop::Converged;
+        done_ = true;
+    } else if (result_.iterations >= options_.maxIterations) {
+        result_.stop = OptimizeStop::MaxIterations;
+        done_ = true;
+    }
+    return true;
+}
+
+const SmoothingResult& Smoother::run() {
+    if (!initialised_) init();
+    while (step()) {
+    }
+    return result_;
+}
+
+SmoothingResult smoothMesh(core::TriMesh& mesh, const core::MetricField* metric, const SmoothingOptions& options) {
+    return detail::editInPlace(mesh, options.topology, [&](HalfEdgeMesh& m) { return Smoother(m, metric, options).run(); });
+}
+
+}  // namespace riemesh::refine

@@ -1,0 +1,82 @@
+#include "riemesh/refine/remeshing.hpp"
+
+#include "riemesh/core/error.hpp"
+#include "riemesh/core/mesh_quality.hpp"
+#include "test_meshes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+using namespace riemesh;
+using namespace riemesh::refine;
+using core::Point2;
+
+TEST(Remeshing, ConstantAnisotropicMetricOfRatio10) {
+    // Unit-mesh edges of 0.1 along 30 degrees and 0.01 across: anisotropy ratio 10.
+    const core::MetricField metric = testmesh::constantMetric(core::Tensor2::fromSizes(0.1, 0.01, M_PI / 6));
+    core::TriMesh mesh = testmesh::latticeSquare(10);  // isotropic start, h = 0.1
+    const core::TriMesh start = mesh;
+    core::QualityOptions qo;
+    qo.targetLength = 1;
+    const core::QualityReport before = core::measureQuality(mesh, &metric, qo);
+    RemeshOptions o;
+    o.targetLength = 1;
+    o.maxIterations = 12;
+    const RemeshResult r = remesh(mesh, &metric, o);
+    const core::QualityReport after = core::measureQuality(mesh, &metric, qo);
+    std::printf("ratio 10: %zu -> %zu triangles, edges near target %.3f -> %.3f, mean q %.3f -> %.3f, min q %.3f, "
+                "%d rounds (%s)\n",
+                before.triangleCount, after.triangleCount, before.shareEdgesNearTarget, after.shareEdgesNearTarget,
+                before.q.mean, after.q.mean, after.q.min, r.iterations, toString(r.stop));
+    EXPECT_GE(after.shareEdgesNearTarget, 0.95);
+    EXPECT_GE(after.q.mean, 0.90);
+    testmesh::expectConforming(start, mesh, {{0, 0}, {1, 0}, {1, 1}, {0, 1}});
+    ASSERT_FALSE(r.rounds.empty());
+    EXPECT_EQ(r.rounds.back().triangles, mesh.triangles.size());
+}
+
+TEST(Remeshing, IsotropicTargetLength) {
+    core::TriMesh mesh = testmesh::squareWithHole(5, 0.4, 0.6);
+    const core::TriMesh start = mesh;
+    RemeshOptions o;
+    o.targetLength = 0.05;
+    const RemeshResult r = remesh(mesh, nullptr, o);
+    core::QualityOptions qo;
+    qo.targetLength = 0.05;
+    const core::QualityReport q = core::measureQuality(mesh, nullptr, qo);
+    EXPECT_GE(q.shareEdgesNearTarget, 0.95);
+    EXPECT_GE(q.q.mean, 0.85);
+    EXPECT_NE(r.rounds.size(), 0u);
+    testmesh::expectConforming(start, mesh, {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.4, 0.4}, {0.6, 0.4}, {0.6, 0.6}, {0.4, 0.6}});
+}
+
+TEST(Remeshing, StepWiseAndOneShotAgree) {
+    const core::MetricField metric = testmesh::constantMetric(core::Tensor2::fromSizes(0.2, 0.05, 0.3));
+    const core::TriMesh start = testmesh::latticeSquare(6);
+    RemeshOptions o;
+    o.maxIterations = 4;
+    HalfEdgeMesh a(start), b(start);
+    Remesher oneShot(a, &metric, o);
+    const RemeshResult ra = oneShot.run();
+    Remesher stepWise(b, &metric, o);
+    stepWise.init();
+    while (!stepWise.done()) {
+        stepWise.step();
+        EXPECT_TRUE(core::checkMesh(b.toTriMesh()).ok());
+    }
+    EXPECT_EQ(ra.iterations, stepWise.result().iterations);
+    const core::TriMesh ma = a.toTriMesh(), mb = b.toTriMesh();
+    EXPECT_EQ(ma.vertices, mb.vertices);
+    EXPECT_EQ(ma.triangles, mb.triangles);
+}
+
+TEST(Remeshing, RejectsBadOptions) {
+    core::TriMesh mesh = testmesh::latticeSquare(3);
+    RemeshOptions o;
+    o.targetLength = 0;
+    EXPECT_THROW(remesh(mesh, nullptr, o), core::InputError);
+    o.targetLength = 1;
+    o.splitRatio = 0.5;
+    EXPECT_THROW(remesh(mesh, nullptr, o), core::InputError);
+}

@@ -1,0 +1,146 @@
+#include "riemesh/refine/smoothing.hpp"
+
+#include "riemesh/core/mesh_quality.hpp"
+#include "test_meshes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace riemesh;
+using namespace riemesh::refine;
+using core::Point2;
+using core::Tensor2;
+
+namespace {
+
+/// The seed deck's experiment: a square mesh with jittered interior vertices.
+core::TriMesh seedMesh() {
+    core::TriMesh m = testmesh::latticeSquare(14);
+    testmesh::jitterInterior(m, 0.32 / 14, 10);  // min q 0.144, mean q 0.872
+    return m;
+}
+
+void expectNonIncreasing(const std::vector<double>& e) {
+    ASSERT_GE(e.size(), 2u);
+    for (std::size_t i = 1; i < e.size(); ++i) EXPECT_LE(e[i], e[i - 1] * (1 + 1e-12)) << "iteration " << i;
+    EXPECT_LT(e.back(), e.front());
+}
+
+}  // namespace
+
+TEST(SmoothingEnergy, TriangleFormulasMatchQuadrature) {
+    // The integrands are quadratic, so the edge-midpoint rule (weights |T|/3) is exact:
+    // check the closed forms against it, in an anisotropic tensor.
+    const Tensor2 m = Tensor2::fromEigen(2.0, 30.0, 0.4);
+    const Point2 a(0.1, 0.2), b(1.3, 0.1), c(0.4, 0.9);
+    const double area = 0.5 * core::orient2d(a, b, c) * std::sqrt(m.det());
+    const Point2 corners[3] = {a, b, c};
+    // ODT: int (u_hat - u) for u = x^T M x (u_hat linear, equal to u at the corners).
+    double odt = 0, cpt = 0;
+    for (int k = 0; k < 3; ++k) {
+        const Point2 &p = corners[k], &q = corners[(k + 1) % 3];
+        const Point2 x = 0.5 * (p + q);
+        odt += area / 3 * (0.5 * (m.quad(p) + m.quad(q)) - m.quad(x));
+        cpt += area / 3 * (m.quad(x - a) + m.quad(x - b) + m.quad(x - c));
+    }
+    EXPECT_NEAR(odtTriangleEnergy(a, b, c, m), odt, 1e-12 * odt);
+    EXPECT_NEAR(cptTriangleEnergy(a, b, c, m), cpt, 1e-12 * cpt);
+    EXPECT_EQ(odtTriangleEnergy(a, c, b, m), 0.0);  // inverted
+}
+
+TEST(SmoothingEnergy, MetricCircumcentreIsEquidistantInTheMetric) {
+    const Tensor2 m = Tensor2::fromEigen(1.0, 25.0, -0.7);
+    const Point2 a(0, 0), b(1, 0.2), c(0.3, 0.8);
+    const Point2 o = metricCircumcentre(a, b, c, m);
+    EXPECT_NEAR(m.norm(o - a), m.norm(o - b), 1e-12);
+    EXPECT_NEAR(m.norm(o - a), m.norm(o - c), 1e-12);
+    const Point2 e = metricCircumcentre(a, b, c, Tensor2::identity());
+    EXPECT_NEAR((e - a).norm(), (e - c).norm(), 1e-12);
+}
+
+TEST(Smoothing, OdtReproducesTheSeedExperiment) {
+    core::TriMesh mesh = seedMesh();
+    const core::QualityReport before = core::measureQuality(mesh, nullptr);
+    // The deck's start: min q 0.141, mean q 0.875.
+    EXPECT_NEAR(before.q.min, 0.141, 0.01);
+    EXPECT_NEAR(before.q.mean, 0.875, 0.01);
+    const core::TriMesh start = mesh;
+    SmoothingOptions o;
+    o.maxIterations = 100;
+    const SmoothingResult r = smoothMesh(mesh, nullptr, o);
+    const core::QualityReport after = core::measureQuality(mesh, nullptr);
+    EXPECT_GE(after.q.min, 0.70);  // deck: 0.709
+    EXPECT_GE(after.q.mean, 0.96);  // deck: 0.964
+    expectNonIncreasing(r.energies);
+    EXPECT_EQ(r.energies.size(), std::size_t(r.iterations) + 1);
+    testmesh::expectConforming(start, mesh, {{0, 0}, {1, 0}, {1, 1}, {0, 1}});
+    std::printf("ODT: min q %.3f -> %.3f, mean q %.3f -> %.3f, %d sweeps (%s), energy %.6g -> %.6g\n", before.q.min,
+                after.q.min, before.q.mean, after.q.mean, r.iterations, toString(r.stop), r.energies.front(),
+                r.energies.back());
+}
+
+TEST(Smoothing, CptReachesSimilarFigures) {
+    core::TriMesh mesh = seedMesh();
+    const core::QualityReport before = core::measureQuality(mesh, nullptr);
+    const core::TriMesh start = mesh;
+    SmoothingOptions o;
+    o.method = SmoothingMethod::Cpt;
+    o.maxIterations = 100;
+    const SmoothingResult r = smoothMesh(mesh, nullptr, o);
+    const core::QualityReport after = core::measureQuality(mesh, nullptr);
+    EXPECT_GE(after.q.min, 0.70);  // deck: 0.708
+    EXPECT_GE(after.q.mean, 0.96);  // deck: 0.967
+    expectNonIncreasing(r.energies);
+    EXPECT_NEAR(r.energies.front(), 5 * smoothingEnergy(start, nullptr, SmoothingMethod::Odt), 1e-9 * r.energies.front());
+    testmesh::expectConforming(start, mesh, {{0, 0}, {1, 0}, {1, 1}, {0, 1}});
+    std::printf("CPT: min q %.3f -> %.3f, mean q %.3f -> %.3f, %d sweeps (%s)\n", before.q.min, after.q.min,
+                before.q.mean, after.q.mean, r.iterations, toString(r.stop));
+}
+
+TEST(Smoothing, StepWiseAndOneShotAgree) {
+    const core::TriMesh start = seedMesh();
+    SmoothingOptions o;
+    o.maxIterations = 7;
+    o.relativeTolerance = 0;
+    HalfEdgeMesh a(start), b(start);
+    Smoother oneShot(a, nullptr, o);
+    const SmoothingResult ra = oneShot.run();
+    Smoother stepWise(b, nullptr, o);
+    stepWise.init();
+    int steps = 0;
+    while (!stepWise.done()) {
+        ASSERT_TRUE(stepWise.step());
+        ++steps;
+        EXPECT_TRUE(core::checkMesh(b.toTriMesh()).ok());
+    }
+    EXPECT_FALSE(stepWise.step());
+    EXPECT_EQ(steps, 7);
+    EXPECT_EQ(ra.iterations, stepWise.result().iterations);
+    EXPECT_EQ(ra.energies, stepWise.result().energies);
+    const core::TriMesh ma = a.toTriMesh(), mb = b.toTriMesh();
+    EXPECT_EQ(ma.vertices, mb.vertices);
+    EXPECT_EQ(ma.triangles, mb.triangles);
+    EXPECT_EQ(ra.stop, OptimizeStop::MaxIterations);
+}
+
+TEST(Smoothing, AnisotropicOdtImprovesQualityInTheMetric) {
+    // A constant metric: smoothing in it is isotropic smoothing of the mapped mesh, so quality
+    // in the metric must improve and the metric energy must not increase.
+    core::TriMesh mesh = testmesh::latticeSquare(12);
+    testmesh::jitterInterior(mesh, 0.3 / 12, 3);
+    const core::MetricField metric = testmesh::constantMetric(Tensor2::fromEigen(1, 4, 0.5));
+    const double q0 = core::measureQuality(mesh, &metric).q.mean;
+    SmoothingOptions o;
+    o.maxIterations = 30;
+    const SmoothingResult r = smoothMesh(mesh, &metric, o);
+    expectNonIncreasing(r.energies);
+    EXPECT_GT(core::measureQuality(mesh, &metric).q.mean, q0 + 0.02);
+    EXPECT_TRUE(core::checkMesh(mesh).ok());
+}
+
+TEST(Smoothing, RejectsAnInvalidMesh) {
+    core::TriMesh mesh = testmesh::latticeSquare(4);
+    std::swap(mesh.triangles[0][1], mesh.triangles[0][2]);  // inverted
+    EXPECT_THROW(smoothMesh(mesh, nullptr), core::InputError);
+}
