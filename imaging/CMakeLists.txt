@@ -1,6 +1,7 @@
 # riemesh::imaging: image I/O, pictures for people, image metrics and approximations (OpenCV inside).
 add_library(riemesh_imaging
   src/field_picture.cpp
+  src/quality_picture.cpp
   src/image_io.cpp
   src/image_values.cpp
   src/image_quality.cpp

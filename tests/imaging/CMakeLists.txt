@@ -9,3 +9,4 @@ riemesh_test(imaging_image_metric_test image_metric_test.cpp LIBS riemesh::imagi
 riemesh_test(imaging_metric_picture_test metric_picture_test.cpp LIBS riemesh::imaging)
 riemesh_test(imaging_data_dependent_test data_dependent_test.cpp LIBS riemesh::imaging)
 riemesh_test(imaging_image_approximation_test image_approximation_test.cpp LIBS riemesh::imaging)
+riemesh_test(imaging_quality_picture_test quality_picture_test.cpp LIBS riemesh::imaging)
