@@ -33,6 +33,14 @@ fastmarch::FastMarchResult marchFrom(const DomainCanvas& cv, const std::vector<M
     return fastmarch::fastMarch(cv.metric, src, {}, &cv.mask);
 }
 
+/// The same with a reused marcher (its stencils are built once).
+fastmarch::FastMarchResult marchFrom(fastmarch::FastMarcher& fm, const std::vector<MeshPoint>& pts) {
+    fm.init();
+    for (const MeshPoint& p : pts) fm.addSource(fastmarch::Source{p.position});
+    fm.run();
+    return fm.result();
+}
+
 /// Riemannian area of a canvas node's cell: sqrt(det M) h^2.
 double nodeArea(const DomainCanvas& cv, std::size_t k) {
     const double h = cv.geometry().spacing;
@@ -62,6 +70,7 @@ struct GeodesicLloyd::Impl {
     std::vector<double> energy, alphas;
     std::vector<std::vector<int>> bySegment;  ///< Segment points of each input segment, by t
     fastmarch::FastMarchResult field;
+    std::unique_ptr<fastmarch::FastMarcher> fm;  ///< built once (stencils), re-initialised per march
     LloydStop stop = LloydStop::NotStarted;
     int iterations = 0;
 
@@ -138,7 +147,7 @@ void GeodesicLloyd::Impl::iterate() {
     double alpha = 1;
     for (int k = 0; k <= opt.maxBacktracks; ++k, alpha *= 0.5) {
         std::vector<MeshPoint> trial = blend(target, alpha);
-        fastmarch::FastMarchResult f = marchFrom(*cv, trial);
+        fastmarch::FastMarchResult f = marchFrom(*fm, trial);
         const double e = energyOf(*cv, f);
         if (e <= e0) {
             points = std::move(trial);
@@ -183,7 +192,8 @@ void GeodesicLloyd::init() {
     Impl& d = *impl_;
     d.points = d.input;
     d.sortSegments();
-    d.field = marchFrom(*d.cv, d.points);
+    if (!d.fm) d.fm = std::make_unique<fastmarch::FastMarcher>(d.cv->metric, fastmarch::FastMarchOptions{}, &d.cv->mask);
+    d.field = marchFrom(*d.fm, d.points);
     d.energy = {energyOf(*d.cv, d.field)};
     d.alphas.clear();
     d.iterations = 0;
