@@ -16,14 +16,14 @@ const cv::Scalar kInk(40, 40, 40), kBar(180, 110, 50), kBand(200, 235, 200), kGr
 
 std::string fmt(double v) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, std::abs(v) >= 1000 || (v != 0 && std::abs(v) < 0.01) ? "%.3g" : "%.3f", v);
+    std::snprintf(buf, sizeof buf, "%.4g", v);
     return buf;
 }
 
 void text(cv::Mat& img, const std::string& s, cv::Point at, double scale = 0.4, int align = 0) {
     int base = 0;
     const cv::Size size = cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &base);
-    at.x -= align * size.width / 2;
+    at.x -= align * size.width / 2;  // 0 left, 1 centred, 2 right-aligned
     cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, kInk, 1, cv::LINE_AA);
 }
 
@@ -37,8 +37,8 @@ struct Panel {
 void drawPanel(cv::Mat& img, const cv::Rect& r, const Panel& p) {
     const core::Distribution& d = *p.d;
     const int left = r.x + 44, right = r.x + r.width - 12, top = r.y + 30, bottom = r.y + r.height - 30;
-    text(img, std::string(p.name) + ":  min " + fmt(d.min) + "  mean " + fmt(d.mean) + "  max " + fmt(d.max),
-         {r.x + 8, r.y + 18}, 0.42);
+    text(img, std::string(p.name) + ": min " + fmt(d.min) + "  mean " + fmt(d.mean) + "  max " + fmt(d.max),
+         {r.x + 8, r.y + 18}, 0.4);
     const double lo = d.histLo, hi = d.histHi > d.histLo ? d.histHi : d.histLo + 1;
     auto xAt = [&](double v) { return left + int(std::lround((v - lo) / (hi - lo) * (right - left))); };
     if (p.bandHi > p.bandLo) {
@@ -62,9 +62,9 @@ void drawPanel(cv::Mat& img, const cv::Rect& r, const Panel& p) {
     cv::line(img, {left, top}, {left, bottom}, kInk, 1);
     text(img, std::to_string(peak), {left - 4 - 7 * int(std::to_string(peak).size()), top + 4}, 0.35);
     text(img, "0", {left - 12, bottom + 4}, 0.35);
-    text(img, fmt(lo), {left, bottom + 16}, 0.38, 1);
+    text(img, fmt(lo), {left, bottom + 16}, 0.38, 0);
     text(img, fmt(0.5 * (lo + hi)), {(left + right) / 2, bottom + 16}, 0.38, 1);
-    text(img, fmt(hi), {right, bottom + 16}, 0.38, 1);
+    text(img, fmt(hi), {right, bottom + 16}, 0.38, 2);
 }
 
 }  // namespace
@@ -79,11 +79,11 @@ cv::Mat renderQualityHistograms(const core::QualityReport& q, const QualityPictu
     const double l = o.targetLength;
     const Panel panels[6] = {
         {"q", &q.q},
-        {"min angle (deg)", &q.minAngleDeg},
-        {"max angle (deg)", &q.maxAngleDeg},
+        {"min angle", &q.minAngleDeg},
+        {"max angle", &q.maxAngleDeg},
         {"edge length", &q.edgeLength, l / std::sqrt(2.0), l * std::sqrt(2.0)},
-        {"radius / edge", &q.radiusEdge},
-        {"interior valence", &q.valence},
+        {"radius/edge", &q.radiusEdge},
+        {"valence", &q.valence},
     };
     for (int i = 0; i < 6; ++i) {
         const cv::Rect r((i % 3) * o.panelWidthPx, titleH + (i / 3) * o.panelHeightPx, o.panelWidthPx, o.panelHeightPx);

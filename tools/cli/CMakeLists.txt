@@ -9,6 +9,9 @@ add_executable(riemesh
   cmd_convert.cpp
   cmd_metric.cpp
   cmd_image.cpp
+  cmd_quality.cpp
+  cmd_optimize.cpp
   cmd_sample.cpp
+  quality_json.cpp
 )
 target_link_libraries(riemesh PRIVATE riemesh::core riemesh::fastmarch riemesh::imaging riemesh::refine CLI11::CLI11 nlohmann_json::nlohmann_json riemesh::warnings)

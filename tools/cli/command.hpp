@@ -53,6 +53,8 @@ void registerDistance(CLI::App& app, const Context& ctx);
 void registerConvert(CLI::App& app, const Context& ctx);
 void registerMetric(CLI::App& app, const Context& ctx);
 void registerImage(CLI::App& app, const Context& ctx);
+void registerQuality(CLI::App& app, const Context& ctx);
+void registerOptimize(CLI::App& app, const Context& ctx);
 void registerSample(CLI::App& app, const Context& ctx);
 
 }  // namespace riemesh::cli

@@ -76,6 +76,8 @@ int main(int argc, char** argv) {
     riemesh::cli::registerConvert(app, ctx);
     riemesh::cli::registerMetric(app, ctx);
     riemesh::cli::registerImage(app, ctx);
+    riemesh::cli::registerQuality(app, ctx);
+    riemesh::cli::registerOptimize(app, ctx);
     riemesh::cli::registerSample(app, ctx);
     for (CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) s->fallthrough();
 
