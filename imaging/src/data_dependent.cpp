@@ -75,10 +75,18 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
         r.mseHistory.push_back(refit(pm, image, o.fit));
     }
     const bool interpolate = o.fit.method == FitMethod::Interpolate;
+    // A vertex is tried again only when it or a neighbour moved in the previous pass.
+    std::vector<char> active(std::size_t(pm.vertexCount()), 1), next;
     for (int pass = 0; pass < o.relocationPasses; ++pass) {
         pm.buildStars();
+        next.assign(active.size(), 0);
         for (int v = 0; v < pm.vertexCount(); ++v)
-            if (pm.relocateVertex(v, o.relocationStepPx, o.minGain, o.minDoubleAreaPx2, interpolate) > 0) ++r.moves;
+            if (active[std::size_t(v)] &&
+                pm.relocateVertex(v, o.relocationStepPx, o.minGain, o.minDoubleAreaPx2, interpolate) > 0) {
+                ++r.moves;
+                pm.markStar(v, next);
+            }
+        active.swap(next);
         r.flips += pm.flipSweep(pm.interiorEdges(), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
         r.mseHistory.push_back(refit(pm, image, o.fit));
     }

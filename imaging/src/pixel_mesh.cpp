@@ -266,14 +266,18 @@ double PixelMesh::starErrorAt(int v, core::Point2 q, double minDoubleArea, bool 
     return err;
 }
 
-core::Point2 PixelMesh::starGradient(int v) const {
+core::Point2 PixelMesh::starGradient(int v, double& error) const {
     const std::size_t ch = std::size_t(image_.channels);
     double gx = 0, gy = 0;
+    error = 0;
     for (std::uint32_t i = starStart_[std::size_t(v)]; i < starStart_[std::size_t(v) + 1]; ++i) {
         const auto& tr = tri_[star_[i]];
         const core::Point2 &a = pos_[tr[0]], &b = pos_[tr[1]], &c = pos_[tr[2]];
         const double d = core::orient2d(a, b, c);
-        if (!(d > 0)) continue;
+        if (!(d > 0)) {
+            error += triangleError(int(star_[i]));
+            continue;
+        }
         const int iv = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
         for (std::size_t k = 0; k < ch; ++k) {
             const double fa = values_[std::size_t(tr[0]) * ch + k], fb = values_[std::size_t(tr[1]) * ch + k],
@@ -284,8 +288,9 @@ core::Point2 PixelMesh::starGradient(int v) const {
             double se = 0;  // sum of e * w_v: d f(p) / d v = -w_v(p) grad f
             for (std::uint32_t p : pix_[star_[i]]) {
                 const auto w = bary(a, b, c, pixelPoint(long(p), image_.width));
-                const double f = w[0] * fa + w[1] * fb + w[2] * fc;
-                se += (f - image_.data[std::size_t(p) * ch + k]) * w[std::size_t(iv)];
+                const double e = w[0] * fa + w[1] * fb + w[2] * fc - image_.data[std::size_t(p) * ch + k];
+                se += e * w[std::size_t(iv)];
+                error += e * e;
             }
             gx -= 2 * se * fx;
             gy -= 2 * se * fy;
@@ -299,7 +304,8 @@ double PixelMesh::relocateVertex(int v, double maxStepPx, double minGain, double
     const double W = image_.width - 1, H = image_.height - 1;
     const bool onX = p.x() <= 0 || p.x() >= W, onY = p.y() <= 0 || p.y() >= H;
     if (onX && onY) return 0;  // corner
-    core::Point2 g = starGradient(v);
+    double before = 0;
+    core::Point2 g = starGradient(v, before);
     if (onX) g.x() = 0;
     if (onY) g.y() = 0;
     const double gn = std::hypot(g.x(), g.y());
@@ -308,9 +314,6 @@ double PixelMesh::relocateVertex(int v, double maxStepPx, double minGain, double
     for (std::uint32_t i = starStart_[std::size_t(v)]; i < starStart_[std::size_t(v) + 1]; ++i)
         for (int u : tri_[star_[i]])
             if (u != v) shortest = std::min(shortest, std::hypot(pos_[u].x() - p.x(), pos_[u].y() - p.y()));
-    double before = 0;
-    for (std::uint32_t i = starStart_[std::size_t(v)]; i < starStart_[std::size_t(v) + 1]; ++i)
-        before += triangleError(int(star_[i]));
     double step = std::min(maxStepPx, 0.3 * shortest);
     for (int trial = 0; trial < 3; ++trial, step *= 0.5) {
         const core::Point2 q(p.x() - step * g.x() / gn, p.y() - step * g.y() / gn);
@@ -321,6 +324,11 @@ double PixelMesh::relocateVertex(int v, double maxStepPx, double minGain, double
         }
     }
     return 0;
+}
+
+void PixelMesh::markStar(int v, std::vector<char>& flags) const {
+    for (std::uint32_t i = starStart_[std::size_t(v)]; i < starStart_[std::size_t(v) + 1]; ++i)
+        for (int u : tri_[star_[i]]) flags[std::size_t(u)] = 1;
 }
 
 core::TriMesh PixelMesh::toTriMesh() const {

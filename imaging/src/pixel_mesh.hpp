@@ -56,6 +56,8 @@ public:
     /// twice-area >= minDoubleArea and the error drops by more than minGain. With `interpolate`,
     /// v's values are the image's bilinear samples at its new position instead. Returns the decrease.
     double relocateVertex(int v, double maxStepPx, double minGain, double minDoubleArea, bool interpolate);
+    /// Sets flags[u] = 1 for v and every vertex of its star (after buildStars).
+    void markStar(int v, std::vector<char>& flags) const;
 
     core::TriMesh toTriMesh() const;
     PixelMap toPixelMap() const;
@@ -71,8 +73,9 @@ private:
     /// the pixel lists and the values are applied. With interpolate, v's values are the image's
     /// samples at q (no optimal shift).
     double starErrorAt(int v, core::Point2 q, double minDoubleArea, bool interpolate, bool commit);
-    /// Gradient of the star's squared error with respect to v's position (values fixed).
-    core::Point2 starGradient(int v) const;
+    /// Gradient of the star's squared error with respect to v's position (values fixed); the
+    /// error itself goes to `error`.
+    core::Point2 starGradient(int v, double& error) const;
 
     const ImageValues& image_;
     std::vector<core::Point2> pos_;
