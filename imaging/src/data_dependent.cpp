@@ -9,10 +9,11 @@ namespace riemesh::imaging {
 
 namespace {
 
-/// Refits the values on the current mesh; returns the MSE.
-double refit(detail::PixelMesh& pm, const ImageValues& image, const FitOptions& fit) {
+/// Refits the values on the current mesh; returns the MSE. `map` is scratch storage, reused
+/// across refits.
+double refit(detail::PixelMesh& pm, const ImageValues& image, const FitOptions& fit, PixelMap& map) {
     const core::TriMesh m = pm.toTriMesh();
-    const PixelMap map = pm.toPixelMap();
+    pm.toPixelMap(map);
     FitResult r = fitVertexValues(m, map, image, fit);
     pm.setValues(std::move(r.values));
     return r.mse;
@@ -55,13 +56,14 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
     DataDependentResult r;
     r.mseHistory.push_back(first.mse);
     detail::PixelMesh pm(mesh, map, image, std::move(first.values));
+    PixelMap scratch;
     while (r.inserted < o.insertVertices) {
         const std::size_t want = std::min(o.insertVertices - r.inserted,
                                           std::max<std::size_t>(1, std::size_t(o.insertBatchFraction * pm.vertexCount())));
         const auto [added, flips] = insertBatch(pm, want, o);
         r.inserted += added;
         r.flips += flips;
-        r.mseHistory.push_back(refit(pm, image, o.fit));
+        r.mseHistory.push_back(refit(pm, image, o.fit, scratch));
         if (added == 0) break;
     }
     r.stop = o.flipRounds > 0 ? DataDependentStop::RoundLimit : DataDependentStop::NoFlips;
@@ -72,7 +74,7 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
             r.stop = DataDependentStop::Converged;
             break;
         }
-        r.mseHistory.push_back(refit(pm, image, o.fit));
+        r.mseHistory.push_back(refit(pm, image, o.fit, scratch));
     }
     const bool interpolate = o.fit.method == FitMethod::Interpolate;
     // A vertex is tried again only when it or a neighbour moved in the previous pass.
@@ -88,7 +90,7 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
             }
         active.swap(next);
         r.flips += pm.flipSweep(pm.interiorEdges(), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
-        r.mseHistory.push_back(refit(pm, image, o.fit));
+        r.mseHistory.push_back(refit(pm, image, o.fit, scratch));
     }
     r.mesh = pm.toTriMesh();
     const PixelMap finalMap = pm.toPixelMap();

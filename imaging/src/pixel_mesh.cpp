@@ -342,6 +342,11 @@ core::TriMesh PixelMesh::toTriMesh() const {
 
 PixelMap PixelMesh::toPixelMap() const {
     PixelMap map;
+    toPixelMap(map);
+    return map;
+}
+
+void PixelMesh::toPixelMap(PixelMap& map) const {
     map.width = image_.width;
     map.height = image_.height;
     map.triangle.assign(image_.pixelCount(), -1);
@@ -355,7 +360,6 @@ PixelMap PixelMesh::toPixelMap() const {
         }
     }
     rebuildTrianglePixelLists(map, tri_.size());
-    return map;
 }
 
 }  // namespace riemesh::imaging::detail

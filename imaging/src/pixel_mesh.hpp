@@ -61,6 +61,8 @@ public:
 
     core::TriMesh toTriMesh() const;
     PixelMap toPixelMap() const;
+    /// The same into `map`, reusing its storage (no page faults on repeated refits).
+    void toPixelMap(PixelMap& map) const;
 
 private:
     double pixelError(long p, int t) const;
