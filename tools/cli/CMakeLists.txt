@@ -11,6 +11,7 @@ add_executable(riemesh
   cmd_image.cpp
   cmd_quality.cpp
   cmd_optimize.cpp
+  cmd_domain.cpp
   cmd_sample.cpp
   quality_json.cpp
 )

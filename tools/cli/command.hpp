@@ -55,6 +55,7 @@ void registerMetric(CLI::App& app, const Context& ctx);
 void registerImage(CLI::App& app, const Context& ctx);
 void registerQuality(CLI::App& app, const Context& ctx);
 void registerOptimize(CLI::App& app, const Context& ctx);
+void registerDomain(CLI::App& app, const Context& ctx);
 void registerSample(CLI::App& app, const Context& ctx);
 
 }  // namespace riemesh::cli

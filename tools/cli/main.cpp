@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
     riemesh::cli::registerImage(app, ctx);
     riemesh::cli::registerQuality(app, ctx);
     riemesh::cli::registerOptimize(app, ctx);
+    riemesh::cli::registerDomain(app, ctx);
     riemesh::cli::registerSample(app, ctx);
     for (CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) s->fallthrough();
 
