@@ -36,7 +36,7 @@ struct ImageCmdArgs {
     std::string input, svg, render, mesh, report, outdir;
     std::size_t vertices = 0;
     double density = 2.0;
-    std::string metric = "hessian", fit = "l2";
+    std::string metric = "structure", fit = "l2";
     double anisotropy = 8;
     double insertFraction = 0.5;
     int flipRounds = 4;
@@ -131,7 +131,7 @@ void addOptions(CLI::App* cmd, ImageCmdArgs& a) {
     cmd->add_option("--density", a.density, "vertex budget as a percentage of the pixels (default 2)")
         ->check(CLI::Range(0.0, 100.0))
         ->excludes(n);
-    cmd->add_option("--metric", a.metric, "hessian (default) | structure | gradient | curvature | euclidean");
+    cmd->add_option("--metric", a.metric, "structure (default) | hessian | gradient | curvature | euclidean");
     cmd->add_option("--anisotropy", a.anisotropy, "ceiling on the metric's anisotropy ratio (1 = isotropic)")
         ->check(CLI::Range(1.0, 1e6));
     cmd->add_option("--fit", a.fit, "l2 (least squares, default) | interpolate");

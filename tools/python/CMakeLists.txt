@@ -21,25 +21,15 @@ if(NOT pybind11_FOUND)
   return()
 endif()
 
-# Binding groups follow what the tree provides: refine (sampling, triangulation, domain meshing,
-# optimisation) and the image-approximation pipeline are bound when their targets / headers exist.
-set(_libs riemesh_core riemesh_fastmarch riemesh_imaging)
-set(_sources src/module.cpp src/arrays.cpp src/bind_core.cpp src/bind_fastmarch.cpp src/bind_imaging.cpp)
-set(_defs)
-if(TARGET riemesh_refine)
-  list(APPEND _libs riemesh_refine)
-  list(APPEND _sources src/bind_refine.cpp)
-  list(APPEND _defs RIEMESH_PYTHON_REFINE=1)
-endif()
-if(EXISTS ${PROJECT_SOURCE_DIR}/imaging/include/riemesh/imaging/image_approximation.hpp)
-  list(APPEND _defs RIEMESH_PYTHON_APPROXIMATION=1)
-endif()
+# One binding file per module.
+set(_libs riemesh_core riemesh_fastmarch riemesh_refine riemesh_imaging)
+set(_sources src/module.cpp src/arrays.cpp src/bind_core.cpp src/bind_fastmarch.cpp src/bind_refine.cpp
+             src/bind_imaging.cpp)
 # The module is a shared object: the static riemesh libraries it links must be position independent.
 set_target_properties(${_libs} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 pybind11_add_module(riemesh_python ${_sources})
 set_target_properties(riemesh_python PROPERTIES OUTPUT_NAME riemesh)
-target_compile_definitions(riemesh_python PRIVATE ${_defs})
 target_link_libraries(riemesh_python PRIVATE ${_libs} riemesh::warnings)
 set(RIEMESH_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR} CACHE INTERNAL "Directory holding the riemesh module")
 set(RIEMESH_PYTHON_EXE ${Python3_EXECUTABLE} CACHE INTERNAL "Interpreter for the riemesh module")

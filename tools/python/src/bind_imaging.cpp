@@ -5,9 +5,7 @@
 #include "arrays.hpp"
 
 #include "riemesh/imaging/field_picture.hpp"
-#ifdef RIEMESH_PYTHON_APPROXIMATION
 #include "riemesh/imaging/image_approximation.hpp"
-#endif
 #include "riemesh/imaging/image_io.hpp"
 #include "riemesh/imaging/image_metric.hpp"
 #include "riemesh/imaging/image_values.hpp"
@@ -144,7 +142,6 @@ Metric on the pixel centres (origin (0, 0), spacing 1 pixel) of kind 'euclidean'
 'structure', 'hessian' or 'curvature' (see imaging/image_metric.hpp), scaled so that a unit mesh has
 about `vertices` vertices (0 = raw metric), anisotropy capped at max_anisotropy (sqrt(l2/l1)).)doc");
 
-#ifdef RIEMESH_PYTHON_APPROXIMATION
     m.def(
         "approximate_image",
         [](const py::object& image, std::size_t vertices, const std::string& kind, const std::string& fit,
@@ -188,7 +185,6 @@ triangulation, vertex values (least squares 'ls' or 'interpolate'), error-driven
 insert_fraction of the budget and L2-reducing flips, PL rendering. Returns dict: vertices (N, 2)
 pixel coordinates (x = column, y = row), triangles (M, 3), values (N, C) on the 8-bit scale,
 rendering (H, W[, 3]) uint8, psnr and psnr_before_improve (dB), ssim, counts, seconds.)doc");
-#endif
 }
 
 }  // namespace riemesh::python

@@ -34,8 +34,6 @@ approximate_image, read_image, write_image, render_field.)doc";
 
     riemesh::python::bindCore(m);
     riemesh::python::bindFastmarch(m);
-#ifdef RIEMESH_PYTHON_REFINE
     riemesh::python::bindRefine(m);
-#endif
     riemesh::python::bindImaging(m);
 }
