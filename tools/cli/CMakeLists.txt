@@ -4,6 +4,7 @@ add_executable(riemesh
   stage.cpp
   suggest.cpp
   metric_spec.cpp
+  outputs.cpp
   cmd_check.cpp
   cmd_distance.cpp
   cmd_convert.cpp

@@ -7,6 +7,7 @@
 /// and the geodesic paths from the --path points back to their sources.
 
 #include "command.hpp"
+#include "outputs.hpp"
 #include "metric_spec.hpp"
 
 #include "riemesh/core/domain.hpp"
@@ -35,11 +36,6 @@ struct DistanceArgs {
     double maxDistance = std::numeric_limits<double>::infinity();
 };
 
-void requireExtension(const std::string& path, const char* ext, const char* option) {
-    if (!path.empty() && std::filesystem::path(path).extension() != ext)
-        throw UsageError(std::string("distance: ") + option + " must name a " + ext + " file, got '" + path + "'");
-}
-
 const char* stopName(fastmarch::StopReason r) {
     switch (r) {
         case fastmarch::StopReason::Exhausted: return "all reachable nodes final";
@@ -60,28 +56,20 @@ const char* pathStopName(fastmarch::PathStop r) {
     return "?";
 }
 
-// Writes every requested output; on failure removes the ones already written.
+// Writes every requested output, all or nothing.
 void writeOutputs(const DistanceArgs& a, const fastmarch::FastMarchResult& r, const cv::Mat& picture) {
-    std::vector<std::string> written;
-    try {
-        core::writeNpy(a.output, r.distance);
-        written.push_back(a.output);
-        if (!a.labels.empty()) {
-            core::writeNpy(a.labels, r.labels);
-            written.push_back(a.labels);
-        }
-        if (!a.png.empty()) imaging::writeImage(a.png, picture);
-    } catch (...) {
-        for (const std::string& w : written) std::filesystem::remove(w);
-        throw;
-    }
+    OutputSet out;
+    out.write(a.output, [&] { core::writeNpy(a.output, r.distance); });
+    out.write(a.labels, [&] { core::writeNpy(a.labels, r.labels); });
+    out.write(a.png, [&] { imaging::writeImage(a.png, picture); });
+    out.commit();
 }
 
 void runDistance(const DistanceArgs& a, const Context& ctx) {
-    requireExtension(a.output, ".npy", "-o");
-    requireExtension(a.labels, ".npy", "--labels");
-    requireExtension(a.png, ".png", "--png");
-    requireExtension(a.mask, ".poly", "--mask");
+    requireExtension("distance", a.output, ".npy", "-o");
+    requireExtension("distance", a.labels, ".npy", "--labels");
+    requireExtension("distance", a.png, ".png", "--png");
+    requireExtension("distance", a.mask, ".poly", "--mask");
     fastmarch::FastMarchOptions opt;
     if (a.stencil == "adaptive")
         opt.stencil = fastmarch::StencilKind::Adaptive;

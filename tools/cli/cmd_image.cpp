@@ -6,6 +6,7 @@
 /// (or in --outdir) as STEM.svg, STEM.render.png, STEM.report.json. All outputs or none.
 
 #include "command.hpp"
+#include "outputs.hpp"
 
 #include "riemesh/core/error.hpp"
 #include "riemesh/core/atomic_file.hpp"
@@ -97,10 +98,10 @@ nlohmann::json reportOf(const ImageCmdArgs& a, const imaging::ImageApproximation
     };
 }
 
-/// Writes every output; on a failure removes the ones already written and rethrows.
+/// Writes every output, all or nothing.
 void writeAll(const ImageCmdArgs& a, const imaging::ImageApproximationResult& r, const nlohmann::json& report) {
-    std::vector<std::string> done;
-    try {
+    OutputSet out;
+    {
         const core::TriMesh m = outputMesh(r);
         core::SvgOptions so;
         so.yUp = false;
@@ -108,20 +109,14 @@ void writeAll(const ImageCmdArgs& a, const imaging::ImageApproximationResult& r,
         so.marginPx = 0;
         so.widthPx = std::max(r.rendering.cols, 200);
         so.triangleFill = imaging::flatTriangleColours(r.mesh, r.mesh.attributes, r.channels);
-        core::writeSvg(a.svg, m, so);
-        done.push_back(a.svg);
-        imaging::writeImage(a.render, r.rendering);
-        done.push_back(a.render);
-        if (!a.mesh.empty()) {
-            core::writeMesh(a.mesh, m);
-            done.push_back(a.mesh);
-        }
-        core::writeFileAtomically(a.report, [&](std::ostream& out) { out << report.dump(2) << "\n"; });
-    } catch (...) {
-        std::error_code ec;
-        for (const std::string& f : done) fs::remove(f, ec);
-        throw;
+        out.write(a.svg, [&] { core::writeSvg(a.svg, m, so); });
+        out.write(a.render, [&] { imaging::writeImage(a.render, r.rendering); });
+        out.write(a.mesh, [&] { core::writeMesh(a.mesh, m); });
+        out.write(a.report, [&] {
+            core::writeFileAtomically(a.report, [&](std::ostream& os) { os << report.dump(2) << "\n"; });
+        });
     }
+    out.commit();
 }
 
 void addOptions(CLI::App* cmd, ImageCmdArgs& a) {

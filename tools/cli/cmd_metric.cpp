@@ -4,6 +4,7 @@
 /// [row i, col j] = node (x = j, y = i)), optionally drawn as ellipse glyphs over the image.
 
 #include "command.hpp"
+#include "outputs.hpp"
 
 #include "riemesh/core/error.hpp"
 #include "riemesh/core/npy.hpp"
@@ -56,10 +57,8 @@ void registerMetric(CLI::App& app, const Context& ctx) {
     cmd->add_option("--anisotropy", a->anisotropy, "ceiling on the anisotropy ratio sqrt(l2/l1)")->check(CLI::Range(1.0, 1e6));
     addMetricParams(cmd, *a);
     cmd->callback([a, &ctx]() {
-        if (std::filesystem::path(a->output).extension() != ".npy")
-            throw UsageError("metric: -o must name a .npy file, got '" + a->output + "'");
-        if (!a->png.empty() && std::filesystem::path(a->png).extension() != ".png")
-            throw UsageError("metric: --png must name a .png file, got '" + a->png + "'");
+        requireExtension("metric", a->output, ".npy", "-o");
+        requireExtension("metric", a->png, ".png", "--png");
         a->metric.kind = imaging::imageMetricKindFromName(a->kind);
         a->metric.budget.maxAnisotropy = a->anisotropy;
         cv::Mat image;
@@ -85,13 +84,10 @@ void registerMetric(CLI::App& app, const Context& ctx) {
         if (!a->png.empty()) glyphs = imaging::renderMetricGlyphs(r.metric, image);
         {
             Stage s(ctx, "write");
-            core::writeMetricNpy(a->output, r.metric);
-            try {
-                if (!glyphs.empty()) imaging::writeImage(a->png, glyphs);
-            } catch (...) {
-                std::filesystem::remove(a->output);  // no partial output set
-                throw;
-            }
+            OutputSet out;
+            out.write(a->output, [&] { core::writeMetricNpy(a->output, r.metric); });
+            out.write(a->png, [&] { imaging::writeImage(a->png, glyphs); });
+            out.commit();
         }
         std::printf("%s: %s metric, %d x %d nodes, scale %.4g, predicted %.0f vertices, mean anisotropy %.2f, max %.2f -> %s%s%s\n",
                     a->input.c_str(), a->kind.c_str(), values.width, values.height, r.scale, r.predictedVertices,

@@ -7,6 +7,7 @@
 /// Voronoi cells, the samples, the geodesic Delaunay edges and the triple points.
 
 #include "command.hpp"
+#include "outputs.hpp"
 #include "metric_spec.hpp"
 
 #include "riemesh/core/atomic_file.hpp"
@@ -40,11 +41,6 @@ struct SampleArgs {
     double eps = std::numeric_limits<double>::quiet_NaN();  ///< NaN: not given
     bool cover = false;
 };
-
-void requireExtension(const std::string& path, const char* ext, const char* option) {
-    if (!path.empty() && std::filesystem::path(path).extension() != ext)
-        throw UsageError(std::string("sample: ") + option + " must name a " + ext + " file, got '" + path + "'");
-}
 
 // Samples step by step, with progress on stderr about every 10% of the points (or every
 // 1000 points with --eps) for runs of 1000 points and more.
@@ -90,8 +86,8 @@ cv::Mat picture(const core::MetricField& metric, const refine::FarthestPointSamp
 }
 
 void runSample(const SampleArgs& a, const Context& ctx) {
-    requireExtension(a.domain, ".poly", "--domain");
-    requireExtension(a.png, ".png", "--png");
+    requireExtension("sample", a.domain, ".poly", "--domain");
+    requireExtension("sample", a.png, ".png", "--png");
     const bool haveEps = !std::isnan(a.eps);
     if ((a.points > 0) == haveEps) throw UsageError("sample: give exactly one of -n N and --eps E");
     if (!a.mesh.empty()) core::meshFormatOf(a.mesh);  // unknown extension: fail before the work
@@ -137,19 +133,11 @@ void runSample(const SampleArgs& a, const Context& ctx) {
     }
     {
         Stage st(ctx, "write");
-        std::vector<std::string> written;
-        try {
-            writePoints(a.output, sampler.points(), sampler.eps());
-            written.push_back(a.output);
-            if (!a.mesh.empty()) {
-                core::writeMesh(a.mesh, t.mesh);
-                written.push_back(a.mesh);
-            }
-            if (!a.png.empty()) imaging::writeImage(a.png, pic);
-        } catch (...) {
-            for (const std::string& w : written) std::filesystem::remove(w);
-            throw;
-        }
+        OutputSet out;
+        out.write(a.output, [&] { writePoints(a.output, sampler.points(), sampler.eps()); });
+        out.write(a.mesh, [&] { core::writeMesh(a.mesh, t.mesh); });
+        out.write(a.png, [&] { imaging::writeImage(a.png, pic); });
+        out.commit();
     }
     std::printf("%s: %zu points sampled (eps %.6g, %s) in %.3f s; %zu triangles, %s, %zu points added for validity "
                 "(%d rounds, %zu flips); %.3f s in all -> %s\n",
