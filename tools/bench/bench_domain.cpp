@@ -11,6 +11,8 @@
 //   unit edges, mean q 0.956, min 0.63, 1.4 s.
 // Run one benchmark per process for a meaningful peak: --benchmark_filter=BM_EuclideanHoles
 
+#include "bench_memory.hpp"
+
 #include "riemesh/core/domain.hpp"
 #include "riemesh/core/mesh_quality.hpp"
 #include "riemesh/refine/conforming_triangulation.hpp"
@@ -28,11 +30,7 @@ namespace {
 
 using namespace riemesh;
 
-double peakMB() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_maxrss) / 1024.0;
-}
+using riemesh::bench::peakMB;
 
 core::Domain letter() { return core::readPoly(std::string(RIEMESH_SOURCE_DIR) + "/samples/letter_a.poly"); }
 

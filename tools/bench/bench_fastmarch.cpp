@@ -5,6 +5,8 @@
 //   cmake -S . -B build-rel -DCMAKE_BUILD_TYPE=Release -DRIEMESH_TESTS=OFF
 //   cmake --build build-rel --target bench_fastmarch -j2
 //   taskset -c 0 build-rel/tools/bench/bench_fastmarch
+#include "bench_memory.hpp"
+
 #include "riemesh/fastmarch/accuracy.hpp"
 #include "riemesh/fastmarch/fast_marching.hpp"
 
@@ -114,33 +116,14 @@ void BM_PeakMemory(benchmark::State& state) {
     const bool turning = state.range(2) != 0;
     double peak = 0;
     for (auto _ : state) {
-        int fd[2];
-        if (pipe(fd) != 0) {
-            state.SkipWithError("pipe failed");
-            return;
-        }
-        const pid_t pid = fork();
-        if (pid == 0) {
-            close(fd[0]);
-            rusage before{}, after{};
-            getrusage(RUSAGE_SELF, &before);
+        peak = riemesh::bench::childPeakBytes(state, [&] {
             const core::MetricField field = turning ? turningMetric(benchGrid(), mu)
                                                     : core::MetricField::constant(benchGrid(), benchTensor(mu));
             FastMarchOptions opt;
             opt.heap = heap;
             const FastMarchResult r = fastMarch(field, {Source{{0, 0}}}, opt);
-            getrusage(RUSAGE_SELF, &after);
             benchmark::DoNotOptimize(r.labels.data().data());
-            const long kb = after.ru_maxrss - before.ru_maxrss;
-            if (write(fd[1], &kb, sizeof kb) != sizeof kb) _exit(1);
-            _exit(0);
-        }
-        close(fd[1]);
-        long kb = 0;
-        if (read(fd[0], &kb, sizeof kb) != sizeof kb) state.SkipWithError("child failed");
-        close(fd[0]);
-        waitpid(pid, nullptr, 0);
-        peak = double(kb) * 1024.0;
+        }, /*growthOnly=*/true);
     }
     state.counters["peak_bytes/node"] = peak / double(benchGrid().size());
 }

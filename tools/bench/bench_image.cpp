@@ -10,6 +10,8 @@
 ///               [--batch F] [--relocate N] [--step PX] [--flip-rounds N] [--spacing PX]
 ///                                           one run with PSNR and the time of each stage
 
+#include "bench_memory.hpp"
+
 #include "riemesh/imaging/approximation.hpp"
 #include "riemesh/imaging/grid_mesh.hpp"
 #include "riemesh/imaging/image_approximation.hpp"
@@ -35,11 +37,7 @@ std::string gImage = "/work/shared/data/images/camera.png";
 const std::vector<double> kDensities = {0.5, 1, 2, 3};
 const std::vector<std::string> kKinds = {"euclidean", "gradient", "structure", "hessian"};
 
-double peakMB() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_maxrss) / 1024.0;
-}
+using riemesh::bench::peakMB;
 
 struct Run {
     double psnr = 0, seconds = 0;

@@ -6,6 +6,8 @@
 // sweeps (moves + energy-lowering flips), tri_sweeps/s = triangles x sweeps per second,
 // E_drop_% = energy decrease, moves/rejected/flips totals, peak_MB = process peak RSS.
 
+#include "bench_memory.hpp"
+
 #include "riemesh/core/mesh_quality.hpp"
 #include "riemesh/refine/smoothing.hpp"
 
@@ -21,11 +23,7 @@ namespace {
 using riemesh::core::Point2;
 using riemesh::core::TriMesh;
 
-double peakMB() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_maxrss) / 1024.0;
-}
+using riemesh::bench::peakMB;
 
 double seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();

@@ -3,6 +3,8 @@
 // nodes touched <= 2 N ln(n); extraction of the 10,000 cells <= 0.2 s; peak memory of the whole
 // run <= 200 MB. Single thread; times are thread CPU time.
 
+#include "bench_memory.hpp"
+
 #include "riemesh/fastmarch/voronoi.hpp"
 #include "riemesh/refine/farthest_point_sampling.hpp"
 #include "riemesh/refine/triangulation.hpp"
@@ -117,31 +119,14 @@ void BM_Triangulation(benchmark::State& state) {
 void BM_PeakMemory(benchmark::State& state) {
     double peak = 0;
     for (auto _ : state) {
-        int fd[2];
-        if (pipe(fd) != 0) {
-            state.SkipWithError("pipe failed");
-            return;
-        }
-        const pid_t pid = fork();
-        if (pid == 0) {
-            close(fd[0]);
-            rusage after{};
+        // Whole child: the parent holds little at this point.
+        peak = riemesh::bench::childPeakBytes(state, [] {
             const core::MetricField metric = benchMetric();
             refine::FarthestPointSampler s(metric, fpsOptions());
             s.run();
             const refine::TriangulationResult r = refine::triangulateSample(s);
             benchmark::DoNotOptimize(r.mesh.triangles.data());
-            getrusage(RUSAGE_SELF, &after);
-            const long kb = after.ru_maxrss;  // whole child: the parent holds little at this point
-            if (write(fd[1], &kb, sizeof kb) != sizeof kb) _exit(1);
-            _exit(0);
-        }
-        close(fd[1]);
-        long kb = 0;
-        if (read(fd[0], &kb, sizeof kb) != sizeof kb) state.SkipWithError("child failed");
-        close(fd[0]);
-        waitpid(pid, nullptr, 0);
-        peak = double(kb) / 1024.0;
+        }, /*growthOnly=*/false) / (1024.0 * 1024.0);
     }
     state.counters["peak_MB"] = peak;
 }
