@@ -150,7 +150,7 @@ void runSample(const SampleArgs& a, const Context& ctx) {
 
 void registerSample(CLI::App& app, const Context& ctx) {
     auto args = std::make_shared<SampleArgs>();
-    CLI::App* cmd = app.add_subcommand("sample", "farthest point sampling and the farthest point triangulation");
+    CLI::App* cmd = app.add_subcommand("sample", "Farthest point sampling of a metric and the farthest point triangulation");
     addMetricOptions(*cmd, args->metric);
     cmd->add_option("--domain", args->domain, "domain .poly: sample only inside it");
     cmd->add_option("-n,--points", args->points, "number of points (initial corners included with --cover)");

@@ -64,6 +64,7 @@ std::string explainExtras(const CLI::App& app, int argc, char** argv) {
 int main(int argc, char** argv) {
     CLI::App app{"riemesh " RIEMESH_VERSION ": geodesic / Riemannian meshing for 2D domains and images"};
     app.set_version_flag("--version", std::string("riemesh ") + RIEMESH_VERSION);
+    app.name("riemesh");
     app.require_subcommand(1);
     riemesh::cli::Context ctx;
     app.add_flag("-v,--verbose", ctx.verbose, "print each stage with its time on stderr");
