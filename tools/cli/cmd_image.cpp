@@ -6,6 +6,7 @@
 /// (or in --outdir) as STEM.svg, STEM.render.png, STEM.report.json. All outputs or none.
 
 #include "command.hpp"
+#include "image_input.hpp"
 #include "outputs.hpp"
 
 #include "riemesh/core/error.hpp"
@@ -160,20 +161,11 @@ void registerImage(CLI::App& app, const Context& ctx) {
         o.flipRounds = a->flipRounds;
         defaultOutputs(*a);
         if (!a->quiet) o.progress = [](const std::string& s) { std::fprintf(stderr, "riemesh image: %s...\n", s.c_str()); };
-        cv::Mat image;
-        imaging::ImageValues values;
-        {
-            Stage s(ctx, "read " + a->input);
-            image = imaging::readImage(a->input);
-            imaging::ImageValuesOptions vo;
-            vo.what = a->input;
-            values = imaging::toImageValues(image, vo);
-        }
+        const ImageInput in = readImageInput(a->input, ctx);
+        const cv::Mat& image = in.image;
+        const imaging::ImageValues& values = in.values;
         const double readSeconds = seconds(start);
-        const double n = a->vertices > 0 ? double(a->vertices) : std::round(a->density / 100.0 * double(values.pixelCount()));
-        if (n < 3 || n > double(values.pixelCount()))
-            throw core::InputError(a->input + ": vertex budget " + std::to_string(long(n)) + " must be between 3 and the pixel count " +
-                                   std::to_string(values.pixelCount()));
+        const double n = vertexBudget(a->input, values, double(a->vertices), a->density);
         if (values.width < 2 || values.height < 2)
             throw core::InputError(a->input + ": the image must be at least 2 x 2 pixels");
         o.vertices = std::size_t(n);

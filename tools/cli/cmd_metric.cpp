@@ -4,6 +4,7 @@
 /// [row i, col j] = node (x = j, y = i)), optionally drawn as ellipse glyphs over the image.
 
 #include "command.hpp"
+#include "image_input.hpp"
 #include "outputs.hpp"
 
 #include "riemesh/core/error.hpp"
@@ -61,20 +62,10 @@ void registerMetric(CLI::App& app, const Context& ctx) {
         requireExtension("metric", a->png, ".png", "--png");
         a->metric.kind = imaging::imageMetricKindFromName(a->kind);
         a->metric.budget.maxAnisotropy = a->anisotropy;
-        cv::Mat image;
-        imaging::ImageValues values;
-        {
-            Stage s(ctx, "read " + a->input);
-            image = imaging::readImage(a->input);
-            imaging::ImageValuesOptions vo;
-            vo.what = a->input;
-            values = imaging::toImageValues(image, vo);
-        }
-        const double n = a->vertices > 0 ? a->vertices : a->density / 100.0 * double(values.pixelCount());
-        if (n < 3 || n > double(values.pixelCount()))
-            throw core::InputError(a->input + ": vertex budget " + std::to_string(n) + " must be between 3 and the pixel count " +
-                                   std::to_string(values.pixelCount()));
-        a->metric.budget.vertices = n;
+        const ImageInput in = readImageInput(a->input, ctx);
+        const cv::Mat& image = in.image;
+        const imaging::ImageValues& values = in.values;
+        a->metric.budget.vertices = vertexBudget(a->input, values, a->vertices, a->density);
         imaging::ImageMetricResult r;
         {
             Stage s(ctx, "metric " + a->kind);
