@@ -2,6 +2,8 @@
 #include "riemesh/imaging/grid_mesh.hpp"
 #include "riemesh/core/error.hpp"
 
+#include "image_fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,15 +13,7 @@ using namespace riemesh;
 
 namespace {
 
-imaging::ImageValues make(int w, int h, int ch, auto f) {
-    imaging::ImageValues v;
-    v.width = w, v.height = h, v.channels = ch;
-    v.data.resize(std::size_t(w) * h * ch);
-    for (int r = 0; r < h; ++r)
-        for (int c = 0; c < w; ++c)
-            for (int k = 0; k < ch; ++k) v.at(r, c, k) = float(f(r, c, k));
-    return v;
-}
+using riemesh::test::makeImage;
 
 /// A jittered grid (so triangles are not all alike), still covering the rectangle.
 core::TriMesh jittered(int w, int h, int cols, int rows, unsigned seed) {
@@ -35,7 +29,7 @@ core::TriMesh jittered(int w, int h, int cols, int rows, unsigned seed) {
 }  // namespace
 
 TEST(Approximation, ConstantImageIsFittedExactly) {
-    const auto img = make(40, 30, 3, [](int, int, int k) { return 50.0 + 60 * k; });
+    const auto img = makeImage(40, 30, 3, [](int, int, int k) { return 50.0 + 60 * k; });
     const core::TriMesh m = jittered(40, 30, 7, 6, 1);
     const auto map = imaging::rasterizeMesh(m, 40, 30);
     for (auto method : {imaging::FitMethod::Interpolate, imaging::FitMethod::LeastSquares}) {
@@ -49,7 +43,7 @@ TEST(Approximation, ConstantImageIsFittedExactly) {
 }
 
 TEST(Approximation, LinearRampIsFittedExactlyByBothFits) {
-    const auto img = make(50, 40, 1, [](int r, int c, int) { return 10.0 + 2.5 * c + 1.5 * r; });
+    const auto img = makeImage(50, 40, 1, [](int r, int c, int) { return 10.0 + 2.5 * c + 1.5 * r; });
     const core::TriMesh m = jittered(50, 40, 8, 7, 2);
     const auto map = imaging::rasterizeMesh(m, 50, 40);
     for (auto method : {imaging::FitMethod::Interpolate, imaging::FitMethod::LeastSquares}) {
@@ -66,7 +60,7 @@ TEST(Approximation, LeastSquaresNeverWorseThanInterpolation) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> noise(-40, 40);
     for (int ch : {1, 3}) {
-        const auto img = make(64, 48, ch, [&](int r, int c, int k) {
+        const auto img = makeImage(64, 48, ch, [&](int r, int c, int k) {
             return std::clamp(128 + 80 * std::sin(c * 0.2 + k) * std::cos(r * 0.15) + noise(rng), 0.0, 255.0);
         });
         for (unsigned seed = 0; seed < 4; ++seed) {
@@ -88,7 +82,7 @@ TEST(Approximation, VertexWithoutPixelsStaysDefined) {
     core::TriMesh m;
     m.vertices = {{0, 0}, {9, 0}, {9, 9}, {0, 9}, {4.5, 0.2}};
     m.triangles = {{0, 4, 3}, {4, 1, 2}, {4, 2, 3}};
-    const auto img = make(10, 10, 1, [](int r, int c, int) { return 3.0 * c + r; });
+    const auto img = makeImage(10, 10, 1, [](int r, int c, int) { return 3.0 * c + r; });
     const auto map = imaging::rasterizeMesh(m, 10, 10);
     const auto fit = imaging::fitVertexValues(m, map, img);
     for (double v : fit.values) EXPECT_TRUE(std::isfinite(v));
@@ -98,6 +92,6 @@ TEST(Approximation, VertexWithoutPixelsStaysDefined) {
 TEST(Approximation, MismatchedMapThrows) {
     const core::TriMesh m = imaging::rectangleGridMesh(10, 10, 3, 3);
     const auto map = imaging::rasterizeMesh(m, 10, 10);
-    const auto img = make(11, 10, 1, [](int, int, int) { return 0.0; });
+    const auto img = makeImage(11, 10, 1, [](int, int, int) { return 0.0; });
     EXPECT_THROW(imaging::fitVertexValues(m, map, img), core::InputError);
 }

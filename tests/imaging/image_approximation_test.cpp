@@ -3,6 +3,8 @@
 #include "riemesh/core/error.hpp"
 
 #include <Eigen/Eigenvalues>
+#include "image_fixtures.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,15 +13,7 @@ using namespace riemesh;
 
 namespace {
 
-imaging::ImageValues make(int w, int h, int ch, auto f) {
-    imaging::ImageValues v;
-    v.width = w, v.height = h, v.channels = ch;
-    v.data.resize(std::size_t(w) * h * ch);
-    for (int r = 0; r < h; ++r)
-        for (int c = 0; c < w; ++c)
-            for (int k = 0; k < ch; ++k) v.at(r, c, k) = float(f(r, c, k));
-    return v;
-}
+using riemesh::test::makeImage;
 
 /// Mean over triangles near x = edgeX of |cos| between the triangle's long axis and the y axis,
 /// and their mean aspect ratio (sqrt of the eigenvalue ratio of the vertex scatter).
@@ -42,7 +36,7 @@ std::pair<double, double> shapeNearEdge(const core::TriMesh& m, double edgeX, do
 }  // namespace
 
 TEST(ImageApproximation, StraightEdgeGivesTrianglesElongatedAlongIt) {
-    const auto img = make(96, 96, 1, [](int, int c, int) { return c + 0.5 > 48 ? 220.0 : 30.0; });
+    const auto img = makeImage(96, 96, 1, [](int, int c, int) { return c + 0.5 > 48 ? 220.0 : 30.0; });
     // With the Euclidean Delaunay connectivity alone (flipRounds = 0) the samples are anisotropic but
     // the triangles are not reliably aligned; the data-dependent flips align them with the edge.
     for (int flips : {4}) {
@@ -62,7 +56,7 @@ TEST(ImageApproximation, StraightEdgeGivesTrianglesElongatedAlongIt) {
 
 TEST(ImageApproximation, ConstantAndRampAreExactEverywhere) {
     for (int ch : {1, 3}) {
-        const auto ramp = make(60, 40, ch, [](int r, int c, int k) { return 20.0 + 2 * c + 2 * r + 5 * k; /* below 255: no clamping */ });
+        const auto ramp = makeImage(60, 40, ch, [](int r, int c, int k) { return 20.0 + 2 * c + 2 * r + 5 * k; /* below 255: no clamping */ });
         for (auto fit : {imaging::FitMethod::LeastSquares, imaging::FitMethod::Interpolate}) {
             imaging::ImageApproximationOptions o;
             o.vertices = 60;
@@ -77,7 +71,7 @@ TEST(ImageApproximation, ConstantAndRampAreExactEverywhere) {
 }
 
 TEST(ImageApproximation, MeshCoversThePixelRectangleAndMeetsTheBudget) {
-    const auto img = make(80, 50, 3, [](int r, int c, int k) { return 128 + 100 * std::sin(0.3 * c + k) * std::cos(0.2 * r); });
+    const auto img = makeImage(80, 50, 3, [](int r, int c, int k) { return 128 + 100 * std::sin(0.3 * c + k) * std::cos(0.2 * r); });
     imaging::ImageApproximationOptions o;
     o.vertices = 300;
     const auto r = imaging::approximateImage(img, o);
@@ -91,11 +85,11 @@ TEST(ImageApproximation, MeshCoversThePixelRectangleAndMeetsTheBudget) {
 }
 
 TEST(ImageApproximation, BadInputThrows) {
-    const auto tiny = make(1, 1, 1, [](int, int, int) { return 0.0; });
+    const auto tiny = makeImage(1, 1, 1, [](int, int, int) { return 0.0; });
     imaging::ImageApproximationOptions o;
     o.vertices = 3;
     EXPECT_THROW(imaging::approximateImage(tiny, o), core::InputError);
-    const auto img = make(10, 10, 1, [](int, int, int) { return 0.0; });
+    const auto img = makeImage(10, 10, 1, [](int, int, int) { return 0.0; });
     o.vertices = 2;
     EXPECT_THROW(imaging::approximateImage(img, o), core::InputError);
     o.vertices = 101;
