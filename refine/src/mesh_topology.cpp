@@ -149,6 +149,8 @@ void HalfEdgeMesh::classifyVertices(const TopologyOptions& options) {
         }
         kind_[std::size_t(v)] = corner ? VertexKind::Corner : VertexKind::Curve;
     }
+    for (int v : options.fixedVertices)
+        if (v >= 0 && v < vertexSlots() && kind_[std::size_t(v)] == VertexKind::Curve) kind_[std::size_t(v)] = VertexKind::Corner;
 }
 
 void HalfEdgeMesh::buildCurves() {

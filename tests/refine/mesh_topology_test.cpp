@@ -66,6 +66,20 @@ TEST(MeshTopology, ClassifiesCornersCurvesAndInterior) {
     EXPECT_EQ(countKind(HalfEdgeMesh(testmesh::annulus(3, 24, 0.5, 1.0), sharp), VertexKind::Corner), 48);
 }
 
+TEST(MeshTopology, FixedVerticesAreCornersOnCurvesOnly) {
+    TopologyOptions o;
+    o.fixedVertices = {0, 5, 30, -1, 1000};  // two inner-circle vertices, an interior one, two out of range
+    const HalfEdgeMesh ring(testmesh::annulus(3, 24, 0.5, 1.0), o);
+    EXPECT_EQ(ring.kind(0), VertexKind::Corner);
+    EXPECT_EQ(ring.kind(5), VertexKind::Corner);
+    EXPECT_EQ(ring.kind(30), VertexKind::Interior);
+    EXPECT_EQ(countKind(ring, VertexKind::Corner), 2);
+    ASSERT_EQ(ring.curves().size(), 3u);  // the inner circle cut in two open curves, the outer one closed
+    int closed = 0;
+    for (const ConstraintCurve& c : ring.curves()) closed += c.closed;
+    EXPECT_EQ(closed, 1);
+}
+
 TEST(MeshTopology, MarkerChangesMakeCorners) {
     core::TriMesh m = testmesh::squareWithHole(4, 2, 3);  // no hole: a 4 x 4 grid
     // List the bottom side's edges with two markers: the vertex between them becomes a corner.

@@ -13,7 +13,8 @@
 /// - constrained edges form *curves*, reference polylines of the input's positions,
 ///   split at *corners*: vertices with other than two constrained edges, where the two
 ///   constrained edges have different markers, or where the curve turns by more than
-///   TopologyOptions::cornerAngleDeg;
+///   TopologyOptions::cornerAngleDeg, and the constrained vertices listed in
+///   TopologyOptions::fixedVertices (e.g. a domain's input vertices, whatever their angle);
 /// - corners never move and are never removed; a curve vertex only slides along its
 ///   curve (its position is always curve.at(s) for an arc-length parameter s); interior
 ///   vertices move freely. Constrained edges are never flipped.
@@ -42,6 +43,9 @@ enum class VertexKind : std::uint8_t {
 
 struct TopologyOptions {
     double cornerAngleDeg = 30;  ///< turning angle of a constraint curve above which a vertex is a corner, degrees
+    /// Vertices (indices into the input TriMesh) that are corners whatever their angle when they
+    /// lie on a constraint curve; listed interior vertices and out-of-range indices are ignored.
+    std::vector<int> fixedVertices;
 };
 
 /// Reference polyline of one constraint curve (the input's positions), by arc length.
