@@ -12,6 +12,7 @@ add_executable(riemesh
   cmd_metric.cpp
   cmd_image.cpp
   cmd_quality.cpp
+  optimize_steps.cpp
   cmd_optimize.cpp
   cmd_domain.cpp
   cmd_sample.cpp
