@@ -64,6 +64,13 @@ TriangleFigures figures(const Point2& a, const Point2& b, const Point2& c, const
     return f;
 }
 
+/// The tensor M_T of triangle t: the metric at its centroid (as core::measureQuality).
+Tensor2 triangleTensor(const core::MetricField& metric, const core::TriMesh& mesh, std::size_t t) {
+    const auto& T = mesh.triangles[t];
+    return metric.at((mesh.vertices[std::size_t(T[0])] + mesh.vertices[std::size_t(T[1])] +
+                      mesh.vertices[std::size_t(T[2])]) / 3.0);
+}
+
 struct BadTriangle {
     double key = 0;
     std::size_t t = 0;
@@ -157,6 +164,10 @@ struct DelaunayRefiner::Impl {
     bool nearSmallAngle(const core::TriMesh& m, std::size_t t, const TriangleFigures& f) const;
     std::size_t enforceBoundary();
     std::vector<BadTriangle> badTriangles();
+    using SubCurveMap = std::unordered_map<std::uint64_t, std::size_t>;
+    SubCurveMap subCurveMap() const;
+    int splitLongestEdge(const BadTriangle& b, const SubCurveMap& subOf, std::vector<char>& split,
+                         const FreshPoints& fresh);
     bool round();
     bool coveredThisRound(const BadTriangle& b, const FreshPoints& fresh) const;
 };
@@ -273,9 +284,7 @@ bool DelaunayRefiner::Impl::nearSmallAngle(const core::TriMesh& m, std::size_t t
 
 /// Splits every sub-curve whose diametral ellipse holds the apex of its triangle.
 std::size_t DelaunayRefiner::Impl::enforceBoundary() {
-    std::unordered_map<std::uint64_t, std::size_t> subOf;
-    subOf.reserve(subs.size() * 2);
-    for (std::size_t k = 0; k < subs.size(); ++k) subOf[edgeKey(subs[k].a, subs[k].b)] = k;
+    const SubCurveMap subOf = subCurveMap();
     std::vector<char> split(subs.size(), 0);
     std::vector<std::size_t> todo;
     for (const auto& T : mesh.triangles)
@@ -300,7 +309,9 @@ std::vector<BadTriangle> DelaunayRefiner::Impl::badTriangles() {
     stats.exemptTriangles = 0;
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         const auto& T = mesh.triangles[t];
-        const Tensor2 M = (pm[std::size_t(T[0])] + pm[std::size_t(T[1])] + pm[std::size_t(T[2])]) * (1.0 / 3.0);
+        const Tensor2 M = opt.tensor == TriangleTensor::CornerMean
+                              ? (pm[std::size_t(T[0])] + pm[std::size_t(T[1])] + pm[std::size_t(T[2])]) * (1.0 / 3.0)
+                              : triangleTensor(canvas->metric, mesh, t);
         const TriangleFigures f = figures(mesh.vertices[std::size_t(T[0])], mesh.vertices[std::size_t(T[1])],
                                           mesh.vertices[std::size_t(T[2])], M);
         if (!f.valid) continue;
@@ -320,6 +331,40 @@ std::vector<BadTriangle> DelaunayRefiner::Impl::badTriangles() {
     return bad;
 }
 
+DelaunayRefiner::Impl::SubCurveMap DelaunayRefiner::Impl::subCurveMap() const {
+    SubCurveMap subOf;
+    subOf.reserve(subs.size() * 2);
+    for (std::size_t k = 0; k < subs.size(); ++k) subOf[edgeKey(subs[k].a, subs[k].b)] = k;
+    return subOf;
+}
+
+/// The fallback for a triangle that is not Delaunay in the geodesic sense: its triple point
+/// would nearly duplicate an existing point, so its longest edge (in M_T) is split at the
+/// midpoint instead (a sub-curve through the boundary sampling). Returns the new point, or -1
+/// when a point inserted in this round already lies near the midpoint.
+int DelaunayRefiner::Impl::splitLongestEdge(const BadTriangle& b, const SubCurveMap& subOf, std::vector<char>& split,
+                                            const FreshPoints& fresh) {
+    const auto& T = mesh.triangles[b.t];
+    int k = 0;
+    double longest = -1;
+    for (int e = 0; e < 3; ++e) {
+        const double l = b.tensor.norm(mesh.vertices[std::size_t(T[std::size_t((e + 1) % 3)])] -
+                                       mesh.vertices[std::size_t(T[std::size_t(e)])]);
+        if (l > longest) longest = l, k = e;
+    }
+    const int u = T[std::size_t(k)], w = T[std::size_t((k + 1) % 3)];
+    const Point2 mid = 0.5 * (points[std::size_t(u)].position + points[std::size_t(w)].position);
+    BadTriangle probe = b;
+    probe.centre = mid;
+    probe.radius = 0.5 * longest;
+    probe.u0 = interpolateDistance(fm->distance(), canvas->metric, mid);
+    if (coveredThisRound(probe, fresh)) return -1;
+    const auto it = subOf.find(edgeKey(u, w));
+    if (it != subOf.end()) return exemptSub(subs[it->second]) ? -1 : splitSub(it->second, split);
+    if (!domain->contains(mid)) return -1;
+    return addPoint(MeshPoint{mid, PointKind::Interior, -1, 0});
+}
+
 bool DelaunayRefiner::Impl::round() {
     ++stats.rounds;
     if (enforceBoundary() > 0) {
@@ -329,8 +374,8 @@ bool DelaunayRefiner::Impl::round() {
     const std::vector<BadTriangle> bad = badTriangles();
     SubCurveIndex index(*domain, points, pm, subs);
     std::vector<char> split(subs.size(), 0);
-    std::size_t acted = 0;
-    const std::size_t nonDelaunayBefore = stats.nonDelaunay;
+    const SubCurveMap subOf = subCurveMap();
+    std::size_t acted = 0, nearPointSkips = 0;
     FreshPoints fresh;  // points inserted in this round
     fresh.points = &points;
     if (!bad.empty()) fresh.cell = std::max(1e-300, bad.back().radius / std::sqrt(canvas->maxEigenvalue));
@@ -339,11 +384,11 @@ bool DelaunayRefiner::Impl::round() {
             stop = RefinementStop::PointBudget;
             break;
         }
-        // Not Delaunay in the geodesic sense: an existing point is much closer to the triple point
-        // than the triangle's own vertices (a varying metric and straight edges disagree).
-        // Inserting s would only duplicate that point; the triangle is left and reported.
-        if (b.u0 < opt.nonDelaunayFraction * b.radius) {
-            ++stats.nonDelaunay;
+        // A point already near the triple point: with a constant metric (an exact Delaunay
+        // triangulation) only a point hidden behind a constraint, or the coarse canvas; left.
+        const bool nearPoint = b.u0 < opt.nonDelaunayFraction * b.radius;
+        if (nearPoint && canvas->constantMetric) {
+            ++stats.nonDelaunay, ++nearPointSkips;
             continue;
         }
         // Covered by a point inserted earlier in this round (U_S dropped at the triple point).
@@ -369,14 +414,22 @@ bool DelaunayRefiner::Impl::round() {
             continue;
         }
         if (!domain->contains(b.centre)) continue;
+        // Not Delaunay in the geodesic sense: an existing point is much closer to the triple point
+        // than the triangle's own vertices (a varying metric and straight edges disagree).
+        // Inserting s would nearly duplicate that point: the longest edge is split instead.
+        if (nearPoint) {
+            ++stats.nonDelaunay;
+            const int idx = splitLongestEdge(b, subOf, split, fresh);
+            if (idx >= 0) ++acted, ++stats.edgeSplits, fresh.add(idx);
+            continue;
+        }
         fresh.add(addPoint(MeshPoint{b.centre, PointKind::Interior, -1, 0}));
         ++stats.triplePoints;
         ++acted;
     }
     if (stop == RefinementStop::PointBudget) return false;
     if (acted == 0) {
-        stop = bad.size() == stats.nonDelaunay - nonDelaunayBefore ? RefinementStop::QualityReached
-                                                                    : RefinementStop::Stalled;
+        stop = bad.size() == nearPointSkips ? RefinementStop::QualityReached : RefinementStop::Stalled;
         return false;
     }
     triangulate();
@@ -424,9 +477,7 @@ const core::TriMesh& DelaunayRefiner::mesh() const { return impl_->mesh; }
 
 bool DelaunayRefiner::nearSmallAngle(const core::TriMesh& mesh, std::size_t t) const {
     const auto& T = mesh.triangles.at(t);
-    const core::MetricField& m = impl_->canvas->metric;
-    const Tensor2 M = (m.at(mesh.vertices[std::size_t(T[0])]) + m.at(mesh.vertices[std::size_t(T[1])]) +
-                       m.at(mesh.vertices[std::size_t(T[2])])) * (1.0 / 3.0);
+    const Tensor2 M = triangleTensor(impl_->canvas->metric, mesh, t);
     const TriangleFigures f = figures(mesh.vertices[std::size_t(T[0])], mesh.vertices[std::size_t(T[1])],
                                       mesh.vertices[std::size_t(T[2])], M);
     if (impl_->bs.apices().empty()) return false;

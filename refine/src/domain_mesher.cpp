@@ -83,7 +83,9 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
     if (options.targetEdge > 0)
         res.idealTriangles = metricArea(canvas) / (std::sqrt(3.0) / 4 * options.targetEdge * options.targetEdge);
     if (options.targetEdge > 0 && options.calibrateSize && options.lloydIterations > 0) {
-        DelaunayRefiner first(domain, canvas, ro);
+        RefinementOptions seed = ro;
+        seed.tensor = TriangleTensor::CornerMean;
+        DelaunayRefiner first(domain, canvas, seed);
         runRefiner(first, options, "refinement (size calibration)");
         const double f = std::clamp(options.sizeFactor * std::sqrt(double(first.mesh().triangles.size()) /
                                                                    std::max(res.idealTriangles, 1.0)),
@@ -91,6 +93,9 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
         ro2.maxCircumradius = f * options.targetEdge / std::sqrt(3.0);
         res.maxCircumradius = ro2.maxCircumradius;
     }
+    // A refinement that only seeds Lloyd measures in the corner-mean tensor: smoother where the
+    // metric turns, a better start (the refinement after Lloyd measures at the centroid).
+    if (options.lloydIterations > 0) ro2.tensor = TriangleTensor::CornerMean;
     DelaunayRefiner refiner(domain, canvas, ro2);
     res.stop = runRefiner(refiner, options, "refinement");
     res.refinement = refiner.stats();
@@ -116,6 +121,7 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
         res.seconds.lloyd = since(t);
 
         t = Clock::now();
+        ro2.tensor = ro.tensor;
         second = std::make_unique<DelaunayRefiner>(domain, canvas, ro2, res.lloyd.points);
         again = second.get();
         res.stop = runRefiner(*again, options, "refinement after Lloyd");

@@ -108,13 +108,15 @@ TEST(DelaunayRefinement, RotatingMetricRatioBound) {
     ASSERT_EQ(refiner.run(), refine::RefinementStop::QualityReached);
     const core::TriMesh mesh = refine::compactMesh(refiner.mesh());
     expectConforming(dom, mesh);
-    // The refiner's ratio is in the mean tensor of the three corners; the quality module uses
-    // the tensor at the centroid: allow the difference of the two for a varying metric.
+    // The refiner measures each triangle in the metric at its centroid, as the quality module
+    // does: the bound holds for every triangle, also where the metric turns fast (triangles
+    // that are not geodesic-Delaunay get their longest edge split).
     const auto q = core::measureQuality(mesh, &cv.metric);
-    std::size_t over = 0;
     for (std::size_t t = 0; t < q.triangles.size(); ++t)
-        over += !refiner.nearSmallAngle(mesh, t) && q.triangles[t].radiusEdge > std::numbers::sqrt2 * 1.1;
-    EXPECT_LE(over, q.triangles.size() / 100);
+        if (!refiner.nearSmallAngle(mesh, t)) {
+            EXPECT_LE(q.triangles[t].radiusEdge, std::numbers::sqrt2 * (1 + 1e-9)) << "triangle " << t;
+        }
+    EXPECT_GT(refiner.stats().edgeSplits, 0u) << "the rotating metric should need longest-edge splits";
 }
 
 TEST(DelaunayRefinement, StepwiseEqualsOneShot) {

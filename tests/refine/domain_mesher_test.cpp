@@ -80,11 +80,11 @@ void expectUnitMesh(const Domain& dom, const MetricField& metric, double minShar
     for (std::size_t t = 0; t < q.triangles.size(); ++t) {
         if (r.nearSmallAngle[t]) continue;
         ++counted;
-        over += q.triangles[t].radiusEdge > std::numbers::sqrt2 * (1 + 1e-6);
+        over += q.triangles[t].radiusEdge > std::numbers::sqrt2 * 1.01;
     }
-    // Exact for a constant metric; with a varying one the refiner's tensor (mean of the
-    // corners) and the quality module's (at the centroid) differ slightly.
-    EXPECT_LE(over, counted / 50) << over << " of " << counted << " triangles above the bound";
+    // The refiner measures in the canvas copy of the metric at the centroid, like the quality
+    // module: exact for a constant metric, to interpolation (1%) for a varying one.
+    EXPECT_EQ(over, 0u) << over << " of " << counted << " triangles above the bound";
     for (std::size_t k = 1; k < r.lloyd.energy.size(); ++k) EXPECT_LE(r.lloyd.energy[k], r.lloyd.energy[k - 1]);
 }
 

@@ -17,19 +17,24 @@
 ///    the sub-curve under more than 90 degrees in M). Each encroached sub-curve is split
 ///    (boundary_sampling.hpp: metric midpoint, or concentric shells near small angles).
 /// 3. Otherwise, quality: for each triangle (i, j, k), its triple point s (circumcentre in the
-///    tensor M_T = mean of the three vertex tensors) and
-///    rho = d_M(s, x_i) / min edge, both in M_T (exact for a constant metric, and the
-///    Euclidean value 1 / (2 sin theta_min) for the identity). Bad: rho > maxRadiusEdge, or
-///    d_M(s, x_i) > maxCircumradius (the size bound U*), or longest edge > maxEdgeLength. Bad triangles are handled worst first
-///    (largest max(rho / rho*, R / U*)): a triple point that a point inserted earlier in the
-///    round already covers (U_S(s) fell below staleFraction x its value at the start of the
-///    round, on the canvas kept current by local updates) is left for the
-///    next round; one that encroaches a sub-curve (or falls outside the domain) splits that
-///    sub-curve instead (Table 2, step 4); otherwise s is inserted (local update).
+///    triangle's tensor M_T: by default the metric at the centroid, as core::measureQuality
+///    measures; see TriangleTensor) and rho = d_M(s, x_i) / min edge, both in M_T (exact for a
+///    constant metric, and the Euclidean value 1 / (2 sin theta_min) for the identity). Bad:
+///    rho > maxRadiusEdge, or d_M(s, x_i) > maxCircumradius (the size bound U*), or longest
+///    edge > maxEdgeLength. Bad triangles are handled worst first (largest
+///    max(rho / rho*, R / U*)): a triple point that a point inserted earlier in the round
+///    already covers (U_S(s) fell below staleFraction x its value at the start of the round,
+///    on the canvas kept current by local updates) is left for the next round; one that
+///    encroaches a sub-curve (or falls outside the domain) splits that sub-curve instead
+///    (Table 2, step 4); otherwise s is inserted (local update).
 ///    A triple point much closer (canvas U_S(s) < nonDelaunayFraction x R) to an existing point
 ///    than to the triangle's vertices marks a triangle that is not Delaunay in the geodesic
-///    sense (a fast-varying metric, straight edges): it is left and counted, not "fixed" by a
-///    near-duplicate point.
+///    sense (a fast-varying metric and straight edges disagree): s would nearly duplicate that
+///    point, so the triangle's longest edge (in M_T) is split at its midpoint instead (through
+///    the boundary sampling when it is a sub-curve); counted in nonDelaunay and edgeSplits.
+///    With a constant metric the triangulation is exactly Delaunay and such a point can only
+///    be hidden behind a constraint (or an artefact of the coarse canvas): the triangle is
+///    skipped for the round, counted in nonDelaunay.
 /// 4. A round that changes nothing ends the refinement (QualityReached); a point budget,
 ///    a round budget, or a round whose bad triangles can none be acted on (Stalled) also stop.
 ///
@@ -42,8 +47,9 @@
 /// when a vertex lies in the closed protecting ball of an apex, when its triple point lies in
 /// such a ball, or when its shortest edge joins two points on the two segments of an apex.
 /// Guarantee (when the run stops with QualityReached): every triangle that is not next to a
-/// small angle, and not left as non-Delaunay (never with a constant metric), has rho <= maxRadiusEdge in its tensor M_T (Euclidean: min angle >=
-/// asin(1 / (2 rho*))) and circumradius <= maxCircumradius; every sub-curve outside the
+/// small angle (and, with a constant metric, not skipped as above) has rho <= maxRadiusEdge in
+/// its tensor M_T (Euclidean: min angle >= asin(1 / (2 rho*))) and circumradius <=
+/// maxCircumradius; every sub-curve outside the
 /// protecting balls is unencroached. Ruppert's termination argument holds for rho* >= sqrt 2
 /// (20.7 degrees); in practice it terminates up to about 34 degrees (rho* ~ 0.894), like
 /// Triangle, and the budget stops it otherwise.
@@ -74,6 +80,12 @@ enum class RefinementStop {
 /// Name of a stop reason ("quality reached", ...).
 const char* toString(RefinementStop s);
 
+/// The tensor M_T in which a triangle's triple point and radius-edge ratio are computed.
+enum class TriangleTensor {
+    Centroid,    ///< the metric at the centroid, as core::measureQuality measures (the default)
+    CornerMean,  ///< the mean of the three corner tensors: smoother where the metric turns fast
+};
+
 struct RefinementOptions {
     /// rho*: largest circumradius / shortest-edge ratio (metric; Euclidean 1 / (2 sin theta_min)).
     double maxRadiusEdge = std::numbers::sqrt2;
@@ -89,8 +101,9 @@ struct RefinementOptions {
     double staleFraction = 0.8;
     /// A triple point with U_S(s) < this x R at the start of a round is not Delaunay in the
     /// geodesic sense (an existing point is much closer than the triangle's vertices; happens
-    /// with a fast-varying metric): the triangle is left alone and counted (nonDelaunay).
+    /// with a fast-varying metric): the longest edge is split instead (see the file comment).
     double nonDelaunayFraction = 0.5;
+    TriangleTensor tensor = TriangleTensor::Centroid;  ///< M_T of each triangle
     BoundarySamplingOptions boundary;
 };
 
@@ -105,7 +118,8 @@ struct RefinementStats {
     std::size_t triplePoints = 0;      ///< triple points inserted
     std::size_t staleSkips = 0;        ///< triple points skipped as covered within a round
     std::size_t exemptTriangles = 0;   ///< bad triangles next to a small angle in the last round
-    std::size_t nonDelaunay = 0;       ///< bad triangles left as not geodesic-Delaunay, summed over rounds
+    std::size_t nonDelaunay = 0;       ///< bad triangles found not geodesic-Delaunay, summed over rounds
+    std::size_t edgeSplits = 0;        ///< longest-edge splits made for them
     std::size_t canvasTouched = 0;     ///< canvas nodes whose value decreased, over all insertions
 };
 

@@ -8,8 +8,12 @@
 ///    rho* (or min angle) and the size bound.
 /// 3. Optional geodesic Lloyd (geodesic_lloyd.hpp): corners and the protecting points of
 ///    small angles stay, boundary points slide along their segment.
-/// 4. After Lloyd, refinement runs again from the moved points, so the bounds of step 2 hold
-///    for the output too (Lloyd may stretch a few triangles; usually few points are added).
+///    With Lloyd to follow, the refinement of step 2 only seeds it and measures triangles in
+///    the mean of their corner tensors (smoother where the metric turns fast: a better start,
+///    95.6% against 90.5% unit edges after Lloyd in the rotating-metric test).
+/// 4. After Lloyd, refinement runs again from the moved points, measuring at the centroid, so
+///    the bounds of step 2 hold for the output too in the metric of core::measureQuality
+///    (Lloyd may stretch a few triangles; usually few points are added).
 /// 5. The output: the conforming constrained Delaunay triangulation of the final points
 ///    (conforming_triangulation.hpp), unreferenced points removed.
 ///
