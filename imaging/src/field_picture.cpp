@@ -104,6 +104,7 @@ cv::Mat renderField(const core::Grid2<double>& field, const core::Grid2<std::int
         cv::circle(out, c, radius + 1, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
         cv::circle(out, c, radius, cv::Scalar(0, 0, 0), cv::FILLED, cv::LINE_AA);
     }
+    if (options.yUp) cv::flip(out, out, 0);
     return out;
 }
 

@@ -61,6 +61,30 @@ TEST(FieldPicture, LabelBoundariesAndIsoLines) {
     EXPECT_EQ(img.at<cv::Vec3b>(25, 25), cv::Vec3b(0, 0, 0));
 }
 
+TEST(FieldPicture, YUpMirrorsTheRows) {
+    const core::GridGeometry g = geom(10, 20);
+    core::Grid2<double> f(g);
+    for (int r = 0; r < g.height; ++r)
+        for (int c = 0; c < g.width; ++c) f(r, c) = r < 5 ? std::numeric_limits<double>::infinity() : double(r);
+    imaging::FieldPictureOptions o;
+    o.longSidePx = 200;
+    o.isoLines = 0;
+    imaging::FieldOverlay ov;
+    ov.points = {{2, 17}};
+    const cv::Mat down = imaging::renderField(f, nullptr, ov, o);
+    o.yUp = true;
+    const cv::Mat up = imaging::renderField(f, nullptr, ov, o);
+    // Rows y < 5 (unreachable, grey) are at the top of the y-down picture, at the bottom of the y-up one.
+    EXPECT_EQ(down.at<cv::Vec3b>(5, 50), cv::Vec3b(60, 60, 60));
+    EXPECT_EQ(up.at<cv::Vec3b>(194, 50), cv::Vec3b(60, 60, 60));
+    EXPECT_NE(up.at<cv::Vec3b>(5, 50), cv::Vec3b(60, 60, 60));
+    // The marker at y = 17 is near the bottom going down, near the top going up.
+    EXPECT_EQ(down.at<cv::Vec3b>(175, 25), cv::Vec3b(0, 0, 0));
+    EXPECT_EQ(up.at<cv::Vec3b>(24, 25), cv::Vec3b(0, 0, 0));
+    for (int py = 0; py < down.rows; ++py)
+        ASSERT_EQ(cv::norm(down.row(py), up.row(down.rows - 1 - py), cv::NORM_INF), 0) << "row " << py;
+}
+
 TEST(FieldPicture, MismatchedLabelsThrow) {
     core::Grid2<double> f(geom(4, 4), 1.0);
     core::Grid2<std::int32_t> l(geom(5, 4), 0);

@@ -46,6 +46,8 @@ class ImagingTest(unittest.TestCase):
         self.assertEqual(pic.dtype, np.uint8)
         self.assertEqual(pic.shape[2], 3)
         self.assertEqual(max(pic.shape[:2]), 120)
+        up = riemesh.render_field(d, lab, points=[[10, 10], [40, 30]], long_side_px=120, y_up=True)
+        np.testing.assert_array_equal(up, pic[::-1])
 
 
 if __name__ == "__main__":

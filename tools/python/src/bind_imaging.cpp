@@ -96,7 +96,7 @@ void bindImaging(py::module_& m) {
     m.def(
         "render_field",
         [](const py::object& field, const py::object& labels, const py::object& paths, const py::object& points,
-           int longSidePx, int isoLines, const py::object& origin, double spacing) {
+           int longSidePx, int isoLines, const py::object& origin, double spacing, bool yUp) {
             auto f = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(field);
             require(f && f.ndim() == 2, "field: expected an (H, W) float array");
             const core::GridGeometry g = geometryOf(f.shape(0), f.shape(1), origin, spacing, "field");
@@ -110,6 +110,7 @@ void bindImaging(py::module_& m) {
             FieldPictureOptions o;
             o.longSidePx = longSidePx;
             o.isoLines = isoLines;
+            o.yUp = yUp;
             cv::Mat pic;
             {
                 py::gil_scoped_release nogil;
@@ -119,13 +120,14 @@ void bindImaging(py::module_& m) {
         },
         py::arg("field"), py::arg("labels") = py::none(), py::arg("paths") = py::none(), py::arg("points") = py::none(),
         py::arg("long_side_px") = 800, py::arg("iso_lines") = 20, py::arg("origin") = py::make_tuple(0.0, 0.0),
-        py::arg("spacing") = 1.0,
+        py::arg("spacing") = 1.0, py::arg("y_up") = false,
         R"doc(render_field(field (H, W), labels=None, paths=None, points=None, long_side_px=800, iso_lines=20,
-             origin=(0, 0), spacing=1.0) -> (h, w, 3) uint8 BGR picture
+             origin=(0, 0), spacing=1.0, y_up=False) -> (h, w, 3) uint8 BGR picture
 
 Colour-mapped distance map with iso-distance lines, label (Voronoi cell) boundaries in white,
 paths (list of (K, 2) polylines, red) and points (N, 2) markers, all in the physical
-coordinates given by origin/spacing (use the metric's). Row 0 at the top.)doc");
+coordinates given by origin/spacing (use the metric's). Row 0 at the top; y_up=True puts it at the
+bottom (+y upwards, for physical domains).)doc");
 
     m.def(
         "image_metric",
