@@ -28,6 +28,13 @@ Point2 weightedCircumOffset(const Point2& a, const Point2& b, const Point2& c, c
     return sdet > 0 ? Point2(adjRhs / (2 * sdet)) : Point2(0, 0);
 }
 
+/// Quality 4 sqrt(3) |T|_M / sum |e|^2_M of abc under m (<= 0 when abc is not counter-clockwise).
+double metricQuality(const Point2& a, const Point2& b, const Point2& c, const core::Tensor2& m) {
+    const double sum = m.quad(b - a) + m.quad(c - b) + m.quad(a - c);
+    const double area = 0.5 * core::orient2d(a, b, c) * std::sqrt(std::max(m.det(), 0.0));
+    return sum > 0 ? 4 * std::sqrt(3.0) * area / sum : 0;
+}
+
 }  // namespace
 
 double odtTriangleEnergy(const Point2& a, const Point2& b, const Point2& c, const core::Tensor2& m) {
@@ -88,7 +95,7 @@ double Smoother::moveVertex(int v) {
     thread_local std::vector<std::pair<int, int>> star;
     star.clear();
     mesh_.forEachOutgoing(v, [&](int h) { star.emplace_back(mesh_.target(h), mesh_.target(HalfEdgeMesh::next(h))); });
-    double sumW = 0, e0 = 0;
+    double sumW = 0, e0 = 0, q0 = 1;
     Point2 sumOff(0, 0);
     for (const auto& [b, c] : star) {
         const Point2 &pb = mesh_.position(b), &pc = mesh_.position(c);
@@ -102,7 +109,9 @@ double Smoother::moveVertex(int v) {
         }
         sumW += w;
         e0 += odtTriangleEnergy(p, pb, pc, m);
+        q0 = std::min(q0, metricQuality(p, pb, pc, m));
     }
+    const double qFloor = std::min(options_.minQuality, q0);
     if (!(sumW > 0)) return 0;
     const Point2 d = sumOff / sumW;
     // Candidate positions along the move, halved on failure.
@@ -123,11 +132,12 @@ double Smoother::moveVertex(int v) {
         bool ok = true;
         for (const auto& [b, c] : star) {
             const Point2 &pb = mesh_.position(b), &pc = mesh_.position(c);
-            if (!positiveTriangle(q, pb, pc)) {
+            const core::Tensor2 m = triangleMetric(metric_, q, pb, pc);
+            if (!positiveTriangle(q, pb, pc) || metricQuality(q, pb, pc, m) < qFloor) {
                 ok = false;
                 break;
             }
-            e1 += odtTriangleEnergy(q, pb, pc, triangleMetric(metric_, q, pb, pc));
+            e1 += odtTriangleEnergy(q, pb, pc, m);
         }
         if (!ok || !(e1 <= e0)) continue;
         if (kind == VertexKind::Curve)

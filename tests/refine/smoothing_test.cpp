@@ -1,11 +1,14 @@
 #include "riemesh/refine/smoothing.hpp"
 
+#include "riemesh/core/domain.hpp"
 #include "riemesh/core/mesh_quality.hpp"
+#include "riemesh/refine/domain_mesher.hpp"
 #include "test_meshes.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 using namespace riemesh;
 using namespace riemesh::refine;
@@ -137,6 +140,26 @@ TEST(Smoothing, AnisotropicOdtImprovesQualityInTheMetric) {
     expectNonIncreasing(r.energies);
     EXPECT_GT(core::measureQuality(mesh, &metric).q.mean, q0 + 0.02);
     EXPECT_TRUE(core::checkMesh(mesh).ok());
+}
+
+TEST(Smoothing, QualityFloorKeepsTrianglesFromFlatteningAgainstLongEdges) {
+    // The 10-degree wedge: next to the tip the mesher leaves long boundary edges, and unguarded
+    // ODT moves flatten triangles against them (the local energy still drops).
+    refine::DomainMeshOptions mo;
+    mo.minAngleDeg = 20;
+    mo.targetEdge = 0.1;
+    const core::TriMesh mesh =
+        refine::meshDomain(core::readPoly(std::string(RIEMESH_SOURCE_DIR) + "/samples/sharp_wedge.poly"), nullptr, mo).mesh;
+    const double q0 = core::measureQuality(mesh, nullptr).q.min;
+    SmoothingOptions o;
+    o.maxIterations = 5;
+    core::TriMesh guarded = mesh, unguarded = mesh;
+    expectNonIncreasing(smoothMesh(guarded, nullptr, o).energies);
+    o.minQuality = 0;
+    smoothMesh(unguarded, nullptr, o);
+    EXPECT_LT(core::measureQuality(unguarded, nullptr).q.min, 0.1);
+    EXPECT_GE(core::measureQuality(guarded, nullptr).q.min, q0);
+    EXPECT_TRUE(core::checkMesh(guarded).ok());
 }
 
 TEST(Smoothing, RejectsAnInvalidMesh) {

@@ -17,9 +17,11 @@
 ///   sum_{v in T} int_T |x - p_v|^2 = |T| sum|e|^2 (1/12 + 1/3)). The smoother moves each vertex
 ///   to the area-weighted average of its triangles' centroids.
 ///
-/// Every move is guarded: a move that would invert a triangle of the star or raise the star's
-/// energy is halved (up to maxBacktracks times) and dropped if it still fails, so the energy
-/// never increases and no triangle is ever inverted. Corners never move; curve vertices
+/// Every move is guarded: a move that would invert a triangle of the star, raise the star's
+/// energy, or take a star triangle's quality below the floor (SmoothingOptions::minQuality, the
+/// local energy decrease can flatten a triangle against a long fixed edge) is halved (up to
+/// maxBacktracks times) and dropped if it still fails, so the energy never increases and no
+/// triangle is ever inverted. Corners never move; curve vertices
 /// (boundary and feature curves) only slide along their curve (the tangential part of the
 /// move); see mesh_topology.hpp.
 
@@ -45,6 +47,9 @@ struct SmoothingOptions {
     bool slideCurveVertices = true;    ///< let boundary / feature-curve vertices slide along their curve
     bool flips = true;                 ///< after each sweep, flip the edges whose flip lowers the energy (metric Delaunay)
     int maxBacktracks = 5;             ///< halvings of a move that inverts a triangle or raises the energy
+    /// Quality floor (q = 4 sqrt(3) |T|_M / sum |e|^2_M, unitless in [0, 1]): a move may not take the
+    /// star's worst q below min(minQuality, its worst q before the move); 0 = no floor.
+    double minQuality = 0.3;
     TopologyOptions topology;          ///< corner detection
 };
 
