@@ -1,20 +1,55 @@
 // `riemesh domain`: outputs, report, and bad input (clear message, exit status, no output left).
 #include "run_cli.hpp"
 
+#include "riemesh/core/domain.hpp"
 #include "riemesh/core/mesh_io.hpp"
+#include "riemesh/core/mesh_quality.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
+#include <utility>
 
 using riemesh::test::runCli;
 using riemesh::test::scratchDir;
 
 namespace {
 std::string sample(const std::string& n) { return std::string(RIEMESH_SOURCE_DIR) + "/samples/" + n; }
+
+/// Expects `mesh` valid, inside `d`, with every input vertex a mesh vertex and every input
+/// segment a chain of mesh edges through the mesh vertices on it.
+void expectConforming(const riemesh::core::TriMesh& mesh, const riemesh::core::Domain& d) {
+    using riemesh::core::Point2;
+    ASSERT_TRUE(riemesh::core::checkMesh(mesh).ok()) << riemesh::core::checkMesh(mesh).summary();
+    std::set<std::pair<int, int>> edges;
+    for (const auto& t : mesh.triangles) {
+        for (int k = 0; k < 3; ++k) edges.emplace(std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3]));
+        EXPECT_TRUE(d.contains((mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0));
+    }
+    for (const Point2& p : d.vertices())
+        EXPECT_NE(std::find(mesh.vertices.begin(), mesh.vertices.end(), p), mesh.vertices.end()) << p.transpose();
+    for (const auto& seg : d.segments()) {
+        const Point2 a = d.vertices()[seg.a], ab = d.vertices()[seg.b] - a;
+        std::vector<std::pair<double, int>> on;  // (parameter along the segment, vertex)
+        for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+            const Point2 av = mesh.vertices[v] - a;
+            const double t = av.dot(ab) / ab.squaredNorm();
+            if (t >= -1e-12 && t <= 1 + 1e-12 && std::abs(ab.x() * av.y() - ab.y() * av.x()) <= 1e-9 * ab.squaredNorm())
+                on.emplace_back(t, int(v));
+        }
+        std::sort(on.begin(), on.end());
+        ASSERT_GE(on.size(), 2u);
+        for (std::size_t i = 0; i + 1 < on.size(); ++i)
+            EXPECT_TRUE(edges.count({std::min(on[i].second, on[i + 1].second), std::max(on[i].second, on[i + 1].second)}))
+                << "segment " << seg.a << "-" << seg.b << " is not a chain of mesh edges";
+    }
+}
 }  // namespace
 
 TEST(CliDomain, MeshesWithReportAndPicture) {
@@ -32,6 +67,36 @@ TEST(CliDomain, MeshesWithReportAndPicture) {
     EXPECT_EQ(rep["stop"], "quality reached");
     EXPECT_TRUE(rep.contains("peakMemoryMB"));
     EXPECT_EQ(rep["lloyd"]["energy"].size(), 3u);
+}
+
+TEST(CliDomain, OptimisationStepsKeepTheMeshConformingAndRaiseQuality) {
+    const std::string dir = scratchDir("domain_optimize");
+    const std::string base = "domain " + sample("key.poly") + " --min-angle 25 --size 0.5 -o " + dir;
+    ASSERT_EQ(runCli(base + "/plain.msh").status, 0);
+    const auto r = runCli(base + "/opt.msh --odt 5 --flips --report " + dir + "/opt.json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("odt smoothing: 5 sweeps"), std::string::npos) << r.out;
+    const riemesh::core::Domain d = riemesh::core::readPoly(sample("key.poly"));
+    const auto plain = riemesh::core::readMesh(dir + "/plain.msh");
+    const auto opt = riemesh::core::readMesh(dir + "/opt.msh");
+    expectConforming(opt, d);
+    EXPECT_GE(riemesh::core::measureQuality(opt, nullptr).q.mean, riemesh::core::measureQuality(plain, nullptr).q.mean);
+    std::ifstream in(dir + "/opt.json");
+    const nlohmann::json rep = nlohmann::json::parse(in);
+    ASSERT_EQ(rep["optimize"]["steps"].size(), 2u);
+    EXPECT_EQ(rep["optimize"]["steps"][1]["step"], "odt");
+    EXPECT_GE(rep["optimize"]["after"]["q"]["mean"].get<double>(), rep["optimize"]["before"]["q"]["mean"].get<double>());
+    EXPECT_EQ(rep["triangles"].get<std::size_t>(), opt.triangles.size());
+    EXPECT_EQ(runCli(base + "/bad.msh --angles 25").status, 2);  // MIN,MAX
+}
+
+TEST(CliDomain, OptimisationKeepsInputVerticesWhereTheBoundaryIsStraight) {
+    // sharp_wedge.poly: vertex 3 sits in the middle of a straight side (turn 0 degrees).
+    const std::string dir = scratchDir("domain_optimize_wedge");
+    const auto r = runCli("domain " + sample("sharp_wedge.poly") + " --min-angle 20 --size 0.1 --flips --odt 5 -o " +
+                          dir + "/w.msh");
+    ASSERT_EQ(r.status, 0) << r.err;
+    expectConforming(riemesh::core::readMesh(dir + "/w.msh"), riemesh::core::readPoly(sample("sharp_wedge.poly")));
 }
 
 TEST(CliDomain, BadInputLeavesNoOutput) {

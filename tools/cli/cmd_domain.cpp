@@ -1,11 +1,15 @@
 /// \file cmd_domain.cpp
 /// `riemesh domain IN.poly [--metric FILE.npy|preset] [--size U] [--max-ratio R | --min-angle D]
-/// [--lloyd N] -o OUT.(node|ele|msh|vtk|obj|svg) [--png picture.png] [--report report.json]`:
+/// [--lloyd N] [--remesh L] [--flips] [--odt N | --cpt N] [--angles MIN,MAX]
+/// -o OUT.(node|ele|msh|vtk|obj|svg) [--png picture.png] [--report report.json]`:
 /// quality meshing of a planar domain by anisotropic Delaunay refinement on a fast-marching
-/// canvas, optionally followed by geodesic Lloyd (refine/domain_mesher.hpp).
+/// canvas, optionally followed by geodesic Lloyd (refine/domain_mesher.hpp) and the optimisation
+/// steps of optimize_steps.hpp in the domain's metric (the domain's input vertices stay fixed,
+/// the other boundary vertices slide along their segment).
 
 #include "command.hpp"
 #include "metric_spec.hpp"
+#include "optimize_steps.hpp"
 #include "quality_json.hpp"
 
 #include "riemesh/core/domain.hpp"
@@ -24,6 +28,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -39,6 +44,7 @@ struct DomainArgs {
     int lloyd = 0;
     double canvasSpacing = 0;
     std::size_t maxPoints = 5'000'000;
+    OptimizeSteps steps;
 };
 
 double peakMemoryMB() {
@@ -113,9 +119,40 @@ void writePicture(const std::string& path, const core::Domain& d, const core::Me
     imaging::writeImage(path, imaging::renderField(f.distance, &f.labels, overlay, po));
 }
 
+/// The vertices the optimisation keeps: the domain's input vertices (found by their exact positions,
+/// which the mesher keeps) and those of the triangles next to small input angles (the protection
+/// the mesher's Lloyd keeps too).
+std::vector<int> fixedVertices(const core::Domain& d, const refine::DomainMeshResult& r) {
+    const core::TriMesh& mesh = r.mesh;
+    std::map<std::pair<double, double>, int> index;
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) index.emplace(std::pair(mesh.vertices[v].x(), mesh.vertices[v].y()), int(v));
+    std::vector<int> out;
+    for (const core::Point2& p : d.vertices()) {
+        const auto it = index.find({p.x(), p.y()});
+        if (it == index.end()) throw std::runtime_error("internal error: an input vertex is not a mesh vertex");
+        out.push_back(it->second);
+    }
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+        if (r.nearSmallAngle[t]) out.insert(out.end(), mesh.triangles[t].begin(), mesh.triangles[t].end());
+    return out;
+}
+
+/// The optimisation steps on the domain mesh, in the domain's metric, input vertices fixed.
+nlohmann::json optimizeDomainMesh(const DomainArgs& a, const core::Domain& d, const core::MetricField* metric,
+                                  const core::QualityOptions& qo, refine::DomainMeshResult& r, const Context& ctx) {
+    OptimizeSetting setting;
+    setting.metric = metric;
+    setting.quality = qo;
+    setting.printLengths = a.size.has_value();
+    setting.fixedVertices = fixedVertices(d, r);
+    std::printf("optimising the mesh of %s:\n", a.input.c_str());
+    return optimizeMesh(a.steps, r.mesh, setting, ctx).json();
+}
+
 void run(const DomainArgs& a, const Context& ctx) {
     const auto start = std::chrono::steady_clock::now();
     refine::DomainMeshOptions o = meshOptions(a);
+    a.steps.checkUsage("domain");
     core::meshFormatOf(a.output);  // refuse a bad extension before the work
     core::Domain d;
     {
@@ -135,10 +172,15 @@ void run(const DomainArgs& a, const Context& ctx) {
         Stage s(ctx, "mesh");
         r = refine::meshDomain(d, metric ? &*metric : nullptr, o);
     }
-    const core::MeshCheck check = core::checkMesh(r.mesh);
+    core::MeshCheck check = core::checkMesh(r.mesh);
     if (!check.ok()) throw std::runtime_error("internal error: the mesh is invalid: " + check.summary());
     core::QualityOptions qo;
     qo.targetLength = o.targetEdge > 0 ? o.targetEdge : 1.0;
+    nlohmann::json optimized;
+    if (a.steps.any()) {
+        optimized = optimizeDomainMesh(a, d, metric ? &*metric : nullptr, qo, r, ctx);
+        check = core::checkMesh(r.mesh);
+    }
     const core::QualityReport qe = core::measureQuality(r.mesh, nullptr, qo);
     const core::QualityReport qm = metric ? core::measureQuality(r.mesh, &*metric, qo) : qe;
     {
@@ -150,7 +192,8 @@ void run(const DomainArgs& a, const Context& ctx) {
         writePicture(a.png, d, metric ? &*metric : nullptr, r);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const nlohmann::json rep = reportJson(r, qe, qm, check, seconds);
+    nlohmann::json rep = reportJson(r, qe, qm, check, seconds);
+    if (!optimized.is_null()) rep["optimize"] = optimized;
     if (!a.report.empty()) {
         const std::string tmp = a.report + ".tmp";
         {
@@ -182,7 +225,9 @@ void registerDomain(CLI::App& app, const Context& ctx) {
     cmd->add_option("--canvas-spacing", a->canvasSpacing, "canvas node spacing (physical units; default automatic)");
     cmd->add_option("--max-points", a->maxPoints, "point budget; refinement stops with an error when reached");
     cmd->add_option("--png", a->png, "picture: canvas Voronoi cells of the mesh vertices with the mesh edges");
-    cmd->add_option("--report", a->report, "JSON report (counts, angles, ratios, edge lengths, timings, memory)");
+    addOptimizeOptions(*cmd, a->steps);
+    cmd->add_option("--report", a->report,
+                    "JSON report (counts, angles, ratios, edge lengths, timings, memory; optimisation steps)");
     cmd->callback([a, &ctx]() { run(*a, ctx); });
 }
 
