@@ -22,6 +22,7 @@ struct GmshState {
     TriMesh mesh;
     std::unordered_map<long, int> nodeIndex;  // node tag -> vertex index
     bool haveFormat = false, haveNodes = false, haveElements = false;
+    bool validate = true;                     // MeshReadOptions::validate
     std::vector<std::vector<double>> views;   // per $NodeData: values[vertex * comps + c]
     std::vector<std::size_t> viewComps;
     std::vector<std::string> viewNames;
@@ -109,6 +110,13 @@ int vertexOfTag(const RecordReader& r, const GmshState& s, std::string_view tok)
     return it->second;
 }
 
+/// Vertex index of a triangle corner; an undefined tag is an error, or (validate == false) -1.
+int cornerOfTag(const RecordReader& r, const GmshState& s, std::string_view tok) {
+    if (s.validate) return vertexOfTag(r, s, tok);
+    const auto it = s.nodeIndex.find(r.toLong(tok, "node tag"));
+    return it == s.nodeIndex.end() ? -1 : it->second;
+}
+
 void readElements(RecordReader& r, GmshState& s) {
     if (!s.haveNodes) r.fail("$Elements before $Nodes");
     if (s.haveElements) r.fail("a second $Elements section is not supported");
@@ -127,11 +135,10 @@ void readElements(RecordReader& r, GmshState& s) {
                 r.fail("element type " + std::to_string(type) + " needs " + std::to_string(k) + " nodes, got " +
                        std::to_string(t.size() - 1));
             r.toLong(t[0], "element tag");
-            if (k == 3 && type == 2) {
-                s.mesh.triangles.push_back({vertexOfTag(r, s, t[1]), vertexOfTag(r, s, t[2]), vertexOfTag(r, s, t[3])});
-            } else if (type == 9) {
-                for (int c = 4; c <= 6; ++c) vertexOfTag(r, s, t[std::size_t(c)]);
-                s.mesh.triangles.push_back({vertexOfTag(r, s, t[1]), vertexOfTag(r, s, t[2]), vertexOfTag(r, s, t[3])});
+            if (type == 2 || type == 9) {
+                if (type == 9)
+                    for (int c = 4; c <= 6; ++c) vertexOfTag(r, s, t[std::size_t(c)]);
+                s.mesh.triangles.push_back({cornerOfTag(r, s, t[1]), cornerOfTag(r, s, t[2]), cornerOfTag(r, s, t[3])});
             } else if (type == 1 || type == 8) {
                 if (type == 8) vertexOfTag(r, s, t[3]);
                 s.mesh.edges.push_back({vertexOfTag(r, s, t[1]), vertexOfTag(r, s, t[2]), int(std::clamp<long>(entity, INT32_MIN, INT32_MAX))});
@@ -208,11 +215,26 @@ void assembleAttributes(const RecordReader& r, GmshState& s) {
     }
 }
 
+/// Flips every triangle when all those with corners in range are clockwise (and there is one).
+void flipIfAllClockwise(TriMesh& m) {
+    const int n = int(m.vertices.size());
+    std::size_t measurable = 0;
+    for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+        const auto& tri = m.triangles[t];
+        if (std::any_of(tri.begin(), tri.end(), [n](int v) { return v < 0 || v >= n; })) continue;
+        if (!(m.doubleArea(t) < 0)) return;
+        ++measurable;
+    }
+    if (measurable > 0)
+        for (auto& tri : m.triangles) std::swap(tri[1], tri[2]);
+}
+
 }  // namespace
 
-TriMesh parseGmsh(std::istream& in, const std::string& source) {
+TriMesh parseGmsh(std::istream& in, const std::string& source, const MeshReadOptions& options) {
     RecordReader r(in, source, false);
     GmshState s;
+    s.validate = options.validate;
     while (!r.atEnd()) {
         const auto& t = r.next("a section");
         const std::string head(t[0]);
@@ -228,12 +250,8 @@ TriMesh parseGmsh(std::istream& in, const std::string& source) {
     if (!s.haveFormat) failAt(source, 1, "not a gmsh file: $MeshFormat is missing");
     if (!s.haveElements) failAt(source, r.line(), "the file has no $Elements section");
     assembleAttributes(r, s);
-    TriMesh& m = s.mesh;
-    bool allCw = !m.triangles.empty();
-    for (std::size_t t = 0; t < m.triangles.size() && allCw; ++t) allCw = m.doubleArea(t) < 0;
-    if (allCw)
-        for (auto& tri : m.triangles) std::swap(tri[1], tri[2]);
-    detail::checkReadMesh(m, source);
+    flipIfAllClockwise(s.mesh);
+    detail::checkReadMesh(s.mesh, source, options);
     return std::move(s.mesh);
 }
 

@@ -31,7 +31,16 @@ std::string withExtension(const std::string& path, const char* ext) {
     return fs::path(path).replace_extension(ext).string();
 }
 
-void readEle(detail::RecordReader& r, TriMesh& m, int firstIndex) {
+/// Vertex index of file number v, or (validate == false) the out-of-range index kept for checkMesh.
+int eleCorner(const detail::RecordReader& r, long v, long num, int firstIndex, std::size_t nv, bool validate) {
+    if (v >= firstIndex && v - firstIndex < long(nv)) return int(v - firstIndex);
+    if (validate)
+        r.fail("triangle " + std::to_string(num) + " uses vertex " + std::to_string(v) + "; the .node file has " +
+               std::to_string(nv) + " vertices (numbered from " + std::to_string(firstIndex) + ")");
+    return int(std::clamp<long>(v - firstIndex, -1, INT32_MAX));
+}
+
+void readEle(detail::RecordReader& r, TriMesh& m, int firstIndex, bool validate) {
     const auto& h = r.next("the triangle header '<#triangles> <nodes per triangle> <#attributes>'");
     const std::size_t n = r.toCount(h[0], "number of triangles");
     const std::size_t corners = h.size() > 1 ? r.toCount(h[1], "nodes per triangle") : 3;
@@ -54,11 +63,8 @@ void readEle(detail::RecordReader& r, TriMesh& m, int firstIndex) {
                    std::to_string(num));
         std::array<int, 3> tri{};
         for (std::size_t k = 0; k < corners; ++k) {
-            const long v = r.toLong(t[1 + k], "vertex number");
-            if (v < firstIndex || v - firstIndex >= long(nv))
-                r.fail("triangle " + std::to_string(num) + " uses vertex " + std::to_string(v) + "; the .node file has " +
-                       std::to_string(nv) + " vertices (numbered from " + std::to_string(firstIndex) + ")");
-            if (k < 3) tri[k] = int(v - firstIndex);
+            const int v = eleCorner(r, r.toLong(t[1 + k], "vertex number"), num, firstIndex, nv, validate);
+            if (k < 3) tri[k] = v;
         }
         for (std::size_t k = 0; k < attrs; ++k) r.toDouble(t[1 + corners + k], "triangle attribute");
         m.triangles.push_back(tri);
@@ -99,11 +105,8 @@ void requireWritable(const TriMesh& m, const std::string& what) {
         if (!p.allFinite()) throw InputError(what + ": a vertex is not finite");
 }
 
-void checkReadMesh(const TriMesh& m, const std::string& source) {
-    const MeshCheck c = checkMesh(m);
-    MeshCheck relevant = c;
-    relevant.unreferenced = 0;
-    if (!relevant.ok()) throw InputError(source + ": invalid mesh: " + c.summary());
+void checkReadMesh(const TriMesh& m, const std::string& source, const MeshReadOptions& options) {
+    if (options.validate) validateMesh(m, source, true);
 }
 
 }  // namespace detail
@@ -119,7 +122,8 @@ MeshFormat meshFormatOf(const std::string& path) {
 }
 
 TriMesh parseTriangleMesh(std::istream& node, const std::string& nodeSource, std::istream& ele,
-                          const std::string& eleSource, std::istream* edge, const std::string& edgeSource) {
+                          const std::string& eleSource, std::istream* edge, const std::string& edgeSource,
+                          const MeshReadOptions& options) {
     TriMesh m;
     detail::RecordReader nr(node, nodeSource);
     detail::VertexSection v = detail::readVertexSection(nr, false);
@@ -132,7 +136,7 @@ TriMesh parseTriangleMesh(std::istream& node, const std::string& nodeSource, std
     m.attributes = std::move(v.attributes);
     if (v.hasMarkers) m.vertexMarkers = std::move(v.markers);
     detail::RecordReader er(ele, eleSource);
-    readEle(er, m, v.firstIndex);
+    readEle(er, m, v.firstIndex, options.validate);
     if (edge) {
         detail::RecordReader gr(*edge, edgeSource);
         detail::SegmentSection s = detail::readSegmentSection(gr, m.vertices.size(), v.firstIndex, "edge");
@@ -143,11 +147,11 @@ TriMesh parseTriangleMesh(std::istream& node, const std::string& nodeSource, std
         for (std::size_t i = 0; i < s.ends.size(); ++i)
             m.edges.push_back({s.ends[i][0], s.ends[i][1], s.hasMarkers ? s.markers[i] : 1});
     }
-    detail::checkReadMesh(m, eleSource);
+    detail::checkReadMesh(m, eleSource, options);
     return m;
 }
 
-TriMesh readMesh(const std::string& path) {
+TriMesh readMesh(const std::string& path, const MeshReadOptions& options) {
     switch (meshFormatOf(path)) {
         case MeshFormat::Triangle: {
             const std::string nodePath = withExtension(path, ".node"), elePath = withExtension(path, ".ele");
@@ -156,11 +160,11 @@ TriMesh readMesh(const std::string& path) {
             auto ele = openIn(elePath);
             std::unique_ptr<std::ifstream> edge;
             if (fs::exists(edgePath)) edge = openIn(edgePath);
-            return parseTriangleMesh(*node, nodePath, *ele, elePath, edge.get(), edgePath);
+            return parseTriangleMesh(*node, nodePath, *ele, elePath, edge.get(), edgePath, options);
         }
         case MeshFormat::Gmsh: {
             auto in = openIn(path);
-            return parseGmsh(*in, path);
+            return parseGmsh(*in, path, options);
         }
         default:
             throw InputError(path + ": cannot read " + lowerExtension(path) +

@@ -1,3 +1,6 @@
+// Mesh quality in a metric: per-triangle figures, integrated edge lengths, valences and their
+// distributions; broken triangles are skipped or flagged (see mesh_quality.hpp).
+
 #include "riemesh/core/mesh_quality.hpp"
 
 #include "riemesh/core/error.hpp"
@@ -5,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <numeric>
 
@@ -32,18 +36,19 @@ double percentile(std::vector<double>& values, double p) {
     return (1 - f) * lo + f * hi;
 }
 
-/// Calls f(a, b, uses) once per undirected edge of the mesh, uses = number of triangles
-/// (1 on the boundary, 2 inside; more for a non-manifold edge counts as 2), without hashing:
-/// half-edges are bucketed by their origin and each is matched with its reverse.
+using Triangles = std::vector<std::array<int, 3>>;
+
+/// Calls f(a, b, uses) once per undirected edge of `triangles` (corners in [0, nv)), uses = number
+/// of triangles (1 on the boundary, 2 inside; more for a non-manifold edge counts as 2), without
+/// hashing: half-edges are bucketed by their origin and each is matched with its reverse.
 template <class F>
-void forEachEdge(const TriMesh& mesh, F&& f) {
-    const std::size_t nv = mesh.vertices.size();
-    std::vector<std::uint32_t> start(nv + 1, 0), targets(mesh.triangles.size() * 3);
-    for (const auto& t : mesh.triangles)
+void forEachEdge(const Triangles& triangles, std::size_t nv, F&& f) {
+    std::vector<std::uint32_t> start(nv + 1, 0), targets(triangles.size() * 3);
+    for (const auto& t : triangles)
         for (int v : t) ++start[std::size_t(v) + 1];
     for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (const auto& t : mesh.triangles)
+    for (const auto& t : triangles)
         for (int k = 0; k < 3; ++k) targets[fill[std::size_t(t[k])]++] = std::uint32_t(t[(k + 1) % 3]);
     auto has = [&](std::uint32_t from, std::uint32_t to) {
         for (std::uint32_t i = start[from]; i < start[from + 1]; ++i)
@@ -60,6 +65,37 @@ void forEachEdge(const TriMesh& mesh, F&& f) {
             const bool reverse = has(b, a);
             if (a < b || !reverse) f(int(a), int(b), reverse ? 2 : 1);
         }
+}
+
+/// Corners in range and distinct: the triangle has a shape to measure.
+bool measurable(const std::array<int, 3>& t, std::size_t nv) {
+    for (int v : t)
+        if (v < 0 || std::size_t(v) >= nv) return false;
+    return t[0] != t[1] && t[1] != t[2] && t[0] != t[2];
+}
+
+/// Figures of every triangle (NaN for unmeasurable ones, q < 0 for clockwise ones); fills
+/// `measured` with the measurable triangles when some are skipped (else leaves it empty).
+void measureTriangles(const TriMesh& mesh, const MetricField* metric, QualityReport& r, Triangles& measured) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const std::size_t nv = mesh.vertices.size();
+    r.triangles.reserve(mesh.triangles.size());
+    for (const auto& tri : mesh.triangles) {
+        if (!measurable(tri, nv)) {
+            if (r.skippedTriangles++ == 0)
+                std::copy_if(mesh.triangles.begin(), mesh.triangles.end(), std::back_inserter(measured),
+                             [nv](const auto& t) { return measurable(t, nv); });
+            r.triangles.push_back({nan, nan, nan, nan});
+            continue;
+        }
+        const Point2 &a = mesh.vertices[std::size_t(tri[0])], &b = mesh.vertices[std::size_t(tri[1])],
+                     &c = mesh.vertices[std::size_t(tri[2])];
+        const Tensor2 m = metric ? metric->at((a + b + c) / 3.0) : Tensor2::identity();
+        TriangleQuality t = triangleQuality(a, b, c, m);
+        if (orient2d(a, b, c) < 0) t.q = -t.q;
+        r.triangles.push_back(t);
+    }
+    r.measuredTriangles = mesh.triangles.size() - r.skippedTriangles;
 }
 
 }  // namespace
@@ -117,18 +153,13 @@ QualityReport measureQuality(const TriMesh& mesh, const MetricField* metric, con
     QualityReport r;
     r.vertices = mesh.vertices.size();
     r.triangleCount = mesh.triangles.size();
-    r.triangles.reserve(mesh.triangles.size());
-    for (const auto& tri : mesh.triangles) {
-        const Point2 &a = mesh.vertices[std::size_t(tri[0])], &b = mesh.vertices[std::size_t(tri[1])],
-                     &c = mesh.vertices[std::size_t(tri[2])];
-        const Tensor2 m = metric ? metric->at((a + b + c) / 3.0) : Tensor2::identity();
-        r.triangles.push_back(triangleQuality(a, b, c, m));
-    }
+    Triangles measured;
+    measureTriangles(mesh, metric, r, measured);
     std::vector<int> valence(mesh.vertices.size(), 0);
     std::vector<char> onBoundary(mesh.vertices.size(), 0);
     r.edgeLengths.reserve(mesh.triangles.size() * 3 / 2 + 16);
     std::size_t near = 0;
-    forEachEdge(mesh, [&](int a, int b, int uses) {
+    forEachEdge(r.skippedTriangles ? measured : mesh.triangles, mesh.vertices.size(), [&](int a, int b, int uses) {
         ++valence[std::size_t(a)];
         ++valence[std::size_t(b)];
         if (uses == 1) onBoundary[std::size_t(a)] = onBoundary[std::size_t(b)] = 1;

@@ -1,3 +1,6 @@
+// TriMesh: signed areas and the consistency checks (checkMesh, its problem table and summary,
+// validateMesh).
+
 #include "riemesh/core/trimesh.hpp"
 
 #include "riemesh/core/error.hpp"
@@ -5,6 +8,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <sstream>
+#include <string_view>
 #include <unordered_map>
 
 namespace riemesh::core {
@@ -18,10 +22,28 @@ namespace {
 
 std::uint64_t edgeKey(int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); }
 
-void note(MeshCheck& r, std::size_t t, std::size_t maxListed) {
+void note(MeshCheck& r, std::vector<std::size_t>& kind, std::size_t t, std::size_t maxListed) {
+    if (kind.size() < maxListed) kind.push_back(t);
     if (r.firstBadTriangles.size() < maxListed &&
         std::find(r.firstBadTriangles.begin(), r.firstBadTriangles.end(), t) == r.firstBadTriangles.end())
         r.firstBadTriangles.push_back(t);
+}
+
+/// Counts (and lists the smallest `maxListed` of) the undirected edges that more than two
+/// triangles share or that two triangles use in the same direction.
+void countNonManifold(const std::unordered_map<std::uint64_t, int>& directed, MeshCheck& r, std::size_t maxListed) {
+    std::vector<std::array<int, 2>> bad;
+    for (const auto& [key, count] : directed) {
+        const int a = int(key >> 32), b = int(key & 0xffffffffu);
+        const auto rev = directed.find(edgeKey(b, a));
+        const int back = rev == directed.end() ? 0 : rev->second;
+        // Count each offending undirected edge once (from its smaller end).
+        if ((count > 1 || back > 1) && (a < b || back == 0)) bad.push_back({std::min(a, b), std::max(a, b)});
+    }
+    r.nonManifoldEdges = bad.size();
+    const std::size_t listed = std::min(maxListed, bad.size());
+    std::partial_sort(bad.begin(), bad.begin() + std::ptrdiff_t(listed), bad.end());
+    r.nonManifoldEdgeList.assign(bad.begin(), bad.begin() + std::ptrdiff_t(listed));
 }
 
 }  // namespace
@@ -36,60 +58,65 @@ MeshCheck checkMesh(const TriMesh& mesh, std::size_t maxListed) {
     directed.reserve(mesh.triangles.size() * 3);
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         const auto& tri = mesh.triangles[t];
+        for (int v : tri)
+            if (v >= 0 && v < n) used[std::size_t(v)] = 1;
         if (std::any_of(tri.begin(), tri.end(), [n](int v) { return v < 0 || v >= n; })) {
             ++r.outOfRange;
-            note(r, t, maxListed);
+            note(r, r.outOfRangeList, t, maxListed);
             continue;
         }
-        for (int v : tri) used[std::size_t(v)] = 1;
         if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
             ++r.repeatedVertex;
-            note(r, t, maxListed);
+            note(r, r.repeatedVertexList, t, maxListed);
             continue;
         }
         const double a = mesh.doubleArea(t);
         if (a < 0) {
             ++r.inverted;
-            note(r, t, maxListed);
+            note(r, r.invertedList, t, maxListed);
         } else if (a == 0) {
             ++r.degenerate;
-            note(r, t, maxListed);
+            note(r, r.degenerateList, t, maxListed);
         }
         for (int k = 0; k < 3; ++k) ++directed[edgeKey(tri[k], tri[(k + 1) % 3])];
     }
-    for (const auto& [key, count] : directed) {
-        const int a = int(key >> 32), b = int(key & 0xffffffffu);
-        const auto rev = directed.find(edgeKey(b, a));
-        const int back = rev == directed.end() ? 0 : rev->second;
-        // Count each offending undirected edge once (from its smaller end).
-        if ((count > 1 || back > 1) && (a < b || back == 0)) ++r.nonManifoldEdges;
-    }
-    r.unreferenced = std::size_t(std::count(used.begin(), used.end(), 0));
+    countNonManifold(directed, r, maxListed);
+    for (std::size_t v = 0; v < used.size(); ++v)
+        if (!used[v] && r.unreferenced++ < maxListed) r.unreferencedList.push_back(v);
     if (mesh.attributeCount < 0 ||
         mesh.attributes.size() != mesh.vertices.size() * std::size_t(std::max(mesh.attributeCount, 0)))
         r.badAttributes = 1;
-    for (const auto& e : mesh.edges)
-        if (e.a < 0 || e.b < 0 || e.a >= n || e.b >= n || e.a == e.b) ++r.badEdges;
+    for (std::size_t i = 0; i < mesh.edges.size(); ++i) {
+        const ConstrainedEdge& e = mesh.edges[i];
+        if ((e.a < 0 || e.b < 0 || e.a >= n || e.b >= n || e.a == e.b) && r.badEdges++ < maxListed) r.badEdgeList.push_back(i);
+    }
     return r;
+}
+
+std::vector<MeshProblem> MeshCheck::problems() const {
+    std::vector<std::size_t> edges;
+    for (const auto& [a, b] : nonManifoldEdgeList) edges.insert(edges.end(), {std::size_t(a), std::size_t(b)});
+    return {{"outOfRange", "triangle(s) with a vertex index out of range", "triangles", outOfRange, outOfRangeList},
+            {"repeatedVertex", "triangle(s) using one vertex twice", "triangles", repeatedVertex, repeatedVertexList},
+            {"inverted", "inverted (clockwise) triangle(s)", "triangles", inverted, invertedList},
+            {"degenerate", "degenerate (zero-area) triangle(s)", "triangles", degenerate, degenerateList},
+            {"nonManifoldEdges", "non-manifold or inconsistently oriented edge(s)", "edges", nonManifoldEdges, edges},
+            {"unreferenced", "unreferenced vertex(es)", "vertices", unreferenced, unreferencedList},
+            {"badAttributes", "attribute array of the wrong size", "", badAttributes, {}},
+            {"badEdges", "constrained edge(s) with a bad vertex index", "constrainedEdges", badEdges, badEdgeList}};
 }
 
 std::string MeshCheck::summary() const {
     std::ostringstream os;
-    auto line = [&os](std::size_t count, const char* what) {
-        if (count) os << count << ' ' << what << '\n';
-    };
-    line(outOfRange, "triangle(s) with a vertex index out of range");
-    line(repeatedVertex, "triangle(s) using one vertex twice");
-    line(inverted, "inverted (clockwise) triangle(s)");
-    line(degenerate, "degenerate (zero-area) triangle(s)");
-    line(nonManifoldEdges, "non-manifold or inconsistently oriented edge(s)");
-    line(unreferenced, "unreferenced vertex(es)");
-    line(badAttributes, "attribute array of the wrong size");
-    line(badEdges, "constrained edge(s) with a bad vertex index");
-    if (!firstBadTriangles.empty()) {
-        os << "first bad triangles:";
-        for (auto t : firstBadTriangles) os << ' ' << t;
-        os << '\n';
+    for (const MeshProblem& p : problems()) {
+        if (p.count == 0) continue;
+        os << p.count << ' ' << p.what;
+        const std::size_t step = std::string_view(p.listedAs) == "edges" ? 2 : 1;
+        for (std::size_t i = 0; i < p.listed.size(); i += step) {
+            os << (i == 0 ? ": " : " ") << p.listed[i];
+            if (step == 2) os << '-' << p.listed[i + 1];
+        }
+        os << (p.listed.size() / step < p.count && !p.listed.empty() ? " ...\n" : "\n");
     }
     return os.str();
 }
@@ -99,8 +126,8 @@ void validateMesh(const TriMesh& mesh, const std::string& what, bool allowUnrefe
     if (allowUnreferenced) c.unreferenced = 0;
     if (c.ok()) return;
     std::string s = c.summary();
-    std::replace(s.begin(), s.end(), '\n', ';');
-    if (!s.empty() && s.back() == ';') s.pop_back();
+    if (!s.empty() && s.back() == '\n') s.pop_back();
+    for (std::size_t i = 0; (i = s.find('\n', i)) != std::string::npos;) s.replace(i, 1, "; ");
     throw InputError(what + ": invalid mesh: " + s);
 }
 

@@ -194,3 +194,77 @@ TEST(MeshIo, ReaderErrorsAreLocated) {
         EXPECT_NE(std::string(e.what()).find("z.msh:8: node has z = 0.5"), std::string::npos) << e.what();
     }
 }
+
+namespace {
+
+const fs::path kMalformed = fs::path(RIEMESH_TEST_DATA) / "malformed";
+
+MeshCheck checkUnvalidated(const std::string& file) {
+    return checkMesh(readMesh((kMalformed / file).string(), {.validate = false}));
+}
+
+}  // namespace
+
+TEST(MeshIo, UnvalidatedReadKeepsEveryKindOfProblem) {
+    // mixed.msh holds one problem of each kind (see its $Comment).
+    const MeshCheck c = checkUnvalidated("mixed.msh");
+    EXPECT_EQ(c.outOfRangeList, std::vector<std::size_t>{6});
+    EXPECT_EQ(c.repeatedVertexList, std::vector<std::size_t>{5});
+    EXPECT_EQ(c.invertedList, std::vector<std::size_t>{3});
+    EXPECT_EQ(c.degenerateList, std::vector<std::size_t>{4});
+    EXPECT_EQ(c.nonManifoldEdges, 3u);
+    EXPECT_EQ(c.nonManifoldEdgeList, (std::vector<std::array<int, 2>>{{0, 1}, {0, 2}, {1, 2}}));
+    EXPECT_EQ(c.unreferencedList, (std::vector<std::size_t>{7, 11}));
+    EXPECT_EQ(c.outOfRange + c.repeatedVertex + c.inverted + c.degenerate + c.unreferenced, 6u);
+
+    const MeshCheck index = checkUnvalidated("bad_ele_index.ele");
+    EXPECT_EQ(index.outOfRange, 1u);
+    EXPECT_EQ(index.outOfRangeList, std::vector<std::size_t>{1});
+    EXPECT_EQ(checkUnvalidated("clockwise.ele").inverted, 2u);  // .ele triangles are never flipped
+    EXPECT_EQ(checkUnvalidated("nonmanifold.ele").nonManifoldEdges, 3u);
+    EXPECT_EQ(checkUnvalidated("degenerate.ele").degenerate, 1u);
+    EXPECT_EQ(checkUnvalidated("repeated_corner.ele").repeatedVertex, 1u);
+    EXPECT_EQ(checkUnvalidated("bad_node_tag.msh").outOfRange, 1u);
+}
+
+TEST(MeshIo, DefaultReadStillRejectsBrokenMeshesOnOneLine) {
+    for (const char* file : {"mixed.msh", "bad_ele_index.ele", "clockwise.ele", "nonmanifold.ele", "degenerate.ele",
+                             "repeated_corner.ele"}) {
+        SCOPED_TRACE(file);
+        try {
+            readMesh((kMalformed / file).string());
+            ADD_FAILURE();
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        }
+    }
+    try {
+        readMesh((kMalformed / "clockwise.ele").string());
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("clockwise.ele: invalid mesh: 2 inverted (clockwise) triangle(s): 0 1"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(MeshIo, UnvalidatedReadStillRejectsBadSyntax) {
+    for (const char* file : {"truncated.msh", "version22.msh", "ele_fields.ele", "ele_corners.ele", "bad_node.ele"}) {
+        SCOPED_TRACE(file);
+        EXPECT_THROW(readMesh((kMalformed / file).string(), {.validate = false}), InputError);
+    }
+    std::istringstream node("3 2 0 0\n0 0 0\n1 1 0\n2 0 1\n");
+    std::istringstream ele("1 3 0\n0 0 1 x\n");
+    EXPECT_THROW(parseTriangleMesh(node, "m.node", ele, "m.ele", nullptr, "", {.validate = false}), InputError);
+}
+
+TEST(MeshIo, UnvalidatedGmshFlipsWhenEveryMeasurableTriangleIsClockwise) {
+    std::istringstream in("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
+                          "$Nodes\n1 3 1 3\n2 1 0 3\n1\n2\n3\n0 0 0\n0 1 0\n1 0 0\n$EndNodes\n"
+                          "$Elements\n1 2 1 2\n2 1 2 2\n1 1 2 3\n2 1 2 9\n$EndElements\n");
+    const TriMesh m = parseGmsh(in, "cw.msh", {.validate = false});
+    ASSERT_EQ(m.triangles.size(), 2u);
+    EXPECT_GT(m.doubleArea(0), 0);
+    const MeshCheck c = checkMesh(m);
+    EXPECT_EQ(c.outOfRange, 1u);
+    EXPECT_EQ(c.inverted, 0u);
+}

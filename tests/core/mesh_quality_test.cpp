@@ -76,3 +76,30 @@ TEST(MeshQuality, ReportOnAGridMesh) {
     for (auto h : rep.q.histogram) total += h;
     EXPECT_EQ(total, 32u);
 }
+
+TEST(MeshQuality, BrokenMeshIsMeasuredAsFarAsItCanBe) {
+    TriMesh mesh;
+    mesh.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {2, 0}};
+    mesh.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 4, 2},  // fine
+                      {0, 3, 2},                        // 3: inverted (and non-manifold with 1)
+                      {0, 1, 4},                        // 4: degenerate
+                      {0, 0, 1},                        // 5: repeated corner
+                      {0, 1, 7},                        // 6: out of range
+                      {-1, 1, 2},                       // 7: negative index
+                      {0, 1, 2}};                       // 8: duplicate (non-manifold)
+    const QualityReport r = measureQuality(mesh, nullptr);
+    EXPECT_EQ(r.triangleCount, 9u);
+    EXPECT_EQ(r.skippedTriangles, 3u);
+    EXPECT_EQ(r.measuredTriangles, 6u);
+    ASSERT_EQ(r.triangles.size(), 9u);
+    for (std::size_t t : {5, 6, 7}) EXPECT_TRUE(std::isnan(r.triangles[t].q)) << t;
+    EXPECT_LT(r.triangles[3].q, 0);
+    EXPECT_NEAR(r.triangles[3].q, -r.triangles[1].q, 1e-12);
+    EXPECT_EQ(r.triangles[4].q, 0);
+    EXPECT_LT(r.q.min, 0);
+    std::size_t total = 0;
+    for (auto h : r.q.histogram) total += h;
+    EXPECT_EQ(total, 6u);  // every measured triangle, none of the skipped ones
+    EXPECT_EQ(r.edges, r.edgeLengths.size());
+    for (double l : r.edgeLengths) EXPECT_TRUE(std::isfinite(l));
+}

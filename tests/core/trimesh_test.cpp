@@ -71,3 +71,27 @@ TEST(TriMesh, DetectsEachProblem) {
         EXPECT_NE(std::string(e.what()).find("x.ele: invalid mesh: 1 constrained edge"), std::string::npos) << e.what();
     }
 }
+
+TEST(TriMesh, ListsTheFirstOffendersOfEachKind) {
+    TriMesh m = square();
+    for (int k = 0; k < 5; ++k) m.vertices.push_back({5.0 + k, 5});  // vertices 4..8 unreferenced
+    m.triangles.push_back({0, 2, 1});                                 // 2: inverted
+    m.triangles.push_back({0, 1, 9});                                 // 3: out of range
+    const MeshCheck c = checkMesh(m, 3);
+    EXPECT_EQ(c.invertedList, std::vector<std::size_t>{2});
+    EXPECT_EQ(c.outOfRangeList, std::vector<std::size_t>{3});
+    EXPECT_EQ(c.unreferenced, 5u);
+    EXPECT_EQ(c.unreferencedList, (std::vector<std::size_t>{4, 5, 6}));  // truncated to 3, count exact
+    EXPECT_EQ(c.nonManifoldEdges, 1u);  // 0 -> 2 is used by triangles 1 and 2
+    EXPECT_EQ(c.nonManifoldEdgeList, (std::vector<std::array<int, 2>>{{0, 2}}));
+    const std::vector<MeshProblem> p = c.problems();
+    ASSERT_EQ(p.size(), 8u);
+    EXPECT_STREQ(p[2].key, "inverted");
+    EXPECT_STREQ(p[4].listedAs, "edges");
+    EXPECT_EQ(p[4].listed.size(), 2 * c.nonManifoldEdgeList.size());
+    const std::string s = c.summary();
+    EXPECT_NE(s.find("1 inverted (clockwise) triangle(s): 2\n"), std::string::npos) << s;
+    EXPECT_NE(s.find("5 unreferenced vertex(es): 4 5 6 ...\n"), std::string::npos) << s;
+    EXPECT_NE(s.find("1 non-manifold or inconsistently oriented edge(s): 0-2\n"), std::string::npos) << s;
+    EXPECT_EQ(s.find("degenerate"), std::string::npos) << s;
+}

@@ -11,7 +11,9 @@
 /// | `.svg`           | no   | yes   | see svg.hpp |
 ///
 /// Readers check counts and indices ("mesh.ele:7: triangle 5 uses vertex 12; the file has 10 vertices")
-/// and then the mesh itself (orientation, manifoldness; unused vertices are allowed). All writers are atomic.
+/// and then the mesh itself (orientation, manifoldness; unused vertices are allowed). With
+/// MeshReadOptions::validate = false they check only the syntax and keep a structurally broken
+/// mesh for diagnosis (checkMesh). All writers are atomic.
 
 #include "riemesh/core/svg.hpp"
 #include "riemesh/core/trimesh.hpp"
@@ -30,11 +32,21 @@ struct MeshWriteOptions {
     std::string title = "riemesh mesh";   ///< `.vtk` title line / `.msh` comment
 };
 
+struct MeshReadOptions {
+    /// true: throw InputError for triangle indices out of range (`.ele`) or undefined node tags
+    /// (`.msh`), and for a mesh that fails checkMesh (unused vertices allowed).
+    /// false: keep such triangles as they are, an out-of-range or undefined corner as index -1
+    /// (`.msh`) or its file number minus the first number (`.ele`), so checkMesh can count them.
+    /// Malformed syntax (bad numbers, wrong field counts, truncation, bad constrained edges or
+    /// node data) throws InputError either way, with file and line.
+    bool validate = true;
+};
+
 /// Format of `path` from its extension; throws InputError listing the supported extensions.
 MeshFormat meshFormatOf(const std::string& path);
 
 /// Reads a mesh (`.node`/`.ele` pair or `.msh`).
-TriMesh readMesh(const std::string& path);
+TriMesh readMesh(const std::string& path, const MeshReadOptions& options = {});
 /// Writes a mesh in the format of the extension, atomically (a `.node`/`.ele`/`.edge` set is
 /// renamed into place only when all parts were written).
 void writeMesh(const std::string& path, const TriMesh& mesh, const MeshWriteOptions& options = {});
@@ -42,9 +54,9 @@ void writeMesh(const std::string& path, const TriMesh& mesh, const MeshWriteOpti
 /// Triangle `.node` + `.ele` (+ optional `.edge`) from streams; sources name them in messages.
 TriMesh parseTriangleMesh(std::istream& node, const std::string& nodeSource, std::istream& ele,
                           const std::string& eleSource, std::istream* edge = nullptr,
-                          const std::string& edgeSource = "");
+                          const std::string& edgeSource = "", const MeshReadOptions& options = {});
 /// gmsh 4.1 ASCII from a stream.
-TriMesh parseGmsh(std::istream& in, const std::string& source);
+TriMesh parseGmsh(std::istream& in, const std::string& source, const MeshReadOptions& options = {});
 
 void writeTriangleNode(std::ostream& out, const TriMesh& mesh);
 void writeTriangleEle(std::ostream& out, const TriMesh& mesh);

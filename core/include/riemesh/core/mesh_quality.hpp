@@ -10,6 +10,12 @@
 /// - radius-edge ratio R / l_min (circumradius over shortest edge; 1/sqrt(3) when equilateral).
 /// Edge lengths are integrated along each edge (composite midpoint rule over `edgeSamples`
 /// pieces, each with the metric at its midpoint), not only taken at the edge's midpoint.
+///
+/// Broken meshes (see checkMesh) are measured as far as they can be: a triangle with a corner
+/// index out of range or a repeated corner is skipped (its figures are NaN and it enters no
+/// distribution, edge or valence); an inverted (clockwise) triangle is measured with q < 0
+/// (minus the q of its mirror image, so it lands in the lowest q bin and drives q.min below 0);
+/// a degenerate one gets q = 0. Non-manifold edges are counted once, as interior edges.
 
 #include "riemesh/core/metric_field.hpp"
 #include "riemesh/core/trimesh.hpp"
@@ -28,7 +34,7 @@ struct QualityOptions {
 
 /// Figures of one triangle, in the metric at the triangle.
 struct TriangleQuality {
-    double q = 0;              ///< 4 sqrt(3) A / sum(l^2), in [0, 1]
+    double q = 0;              ///< 4 sqrt(3) A / sum(l^2), in [0, 1] (measureQuality: < 0 when clockwise, NaN when skipped)
     double minAngleDeg = 0;    ///< smallest angle, degrees
     double maxAngleDeg = 0;    ///< largest angle, degrees
     double radiusEdge = 0;     ///< circumradius / shortest edge (+inf when degenerate)
@@ -43,11 +49,13 @@ struct Distribution {
 };
 
 struct QualityReport {
-    std::vector<TriangleQuality> triangles;  ///< per triangle, in mesh order
+    std::vector<TriangleQuality> triangles;  ///< per triangle, in mesh order (NaN figures for skipped ones)
     std::vector<double> edgeLengths;         ///< integrated metric length of every undirected edge
     Distribution q, minAngleDeg, maxAngleDeg, radiusEdge, edgeLength, valence;
     double shareEdgesNearTarget = 0;  ///< share of edges with length in [target/sqrt 2, target sqrt 2]
     std::size_t vertices = 0, triangleCount = 0, edges = 0;
+    std::size_t measuredTriangles = 0;  ///< triangles in the distributions (triangleCount minus skipped)
+    std::size_t skippedTriangles = 0;   ///< triangles with a corner out of range or a repeated corner
     std::size_t interiorVertices = 0;  ///< vertices not on the mesh boundary (valence counted on these)
 };
 
@@ -57,8 +65,8 @@ TriangleQuality triangleQuality(const Point2& a, const Point2& b, const Point2& 
 /// Integrated metric length of segment pq (composite midpoint rule over `samples` pieces).
 double integratedLength(const MetricField& metric, const Point2& p, const Point2& q, int samples);
 
-/// Measures every triangle and edge. `metric` may be nullptr (Euclidean). The mesh's indices
-/// must be in range (see checkMesh); degenerate triangles get q = 0 and are still counted.
+/// Measures every triangle and edge. `metric` may be nullptr (Euclidean). Any mesh is accepted;
+/// triangles that cannot be measured are skipped and counted (see the file comment).
 QualityReport measureQuality(const TriMesh& mesh, const MetricField* metric, const QualityOptions& options = {});
 
 /// Distribution of a set of values, with a histogram over [lo, hi] (lo == hi: over [min, max]).

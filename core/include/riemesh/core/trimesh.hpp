@@ -34,6 +34,17 @@ struct TriMesh {
     double doubleArea(std::size_t t) const;
 };
 
+/// One kind of problem found by checkMesh(), for reports (see MeshCheck::problems()).
+struct MeshProblem {
+    const char* key = "";       ///< identifier, e.g. "inverted" (the MeshCheck field name)
+    const char* what = "";      ///< "inverted (clockwise) triangle(s)"
+    const char* listedAs = "";  ///< what `listed` holds: "triangles", "vertices", "edges", "constrainedEdges" ("" = nothing)
+    std::size_t count = 0;      ///< exact number of offenders
+    /// Indices of the first offenders (from 0, in file order); for "edges" each offender is a
+    /// vertex pair, stored flat (a0, b0, a1, b1, ...).
+    std::vector<std::size_t> listed;
+};
+
 /// What check() found; every list holds indices, truncated to `maxListed` entries each
 /// while the counts stay exact.
 struct MeshCheck {
@@ -42,15 +53,22 @@ struct MeshCheck {
     std::size_t inverted = 0;         ///< clockwise triangles (negative area)
     std::size_t degenerate = 0;       ///< zero-area triangles
     std::size_t nonManifoldEdges = 0; ///< edges shared by more than two triangles, or twice in one direction
-    std::size_t unreferenced = 0;     ///< vertices used by no triangle
+    std::size_t unreferenced = 0;     ///< vertices that are no corner of any triangle
     std::size_t badAttributes = 0;    ///< 1 when the attribute array has the wrong size
     std::size_t badEdges = 0;         ///< constrained edges with an index out of range
-    std::vector<std::size_t> firstBadTriangles;  ///< a few offending triangle indices
+    std::vector<std::size_t> firstBadTriangles;  ///< a few offending triangle indices, all kinds together
+    std::vector<std::size_t> outOfRangeList, repeatedVertexList, invertedList, degenerateList;  ///< triangles
+    std::vector<std::array<int, 2>> nonManifoldEdgeList;  ///< vertex pairs (a < b), smallest first
+    std::vector<std::size_t> unreferencedList;            ///< vertices
+    std::vector<std::size_t> badEdgeList;                 ///< constrained edges
     bool ok() const {
         return outOfRange + repeatedVertex + inverted + degenerate + nonManifoldEdges + unreferenced + badAttributes +
                    badEdges == 0;
     }
-    /// One line per kind of problem, empty when ok().
+    /// Every kind of problem in a fixed order (the order above), with count 0 for absent ones.
+    std::vector<MeshProblem> problems() const;
+    /// One line per kind of problem present, "<count> <what>: <first listed>[ ...]" (edges as
+    /// a-b), e.g. "2 inverted (clockwise) triangle(s): 0 7"; empty when ok().
     std::string summary() const;
 };
 
