@@ -309,7 +309,8 @@ std::vector<BadTriangle> DelaunayRefiner::Impl::badTriangles() {
     stats.exemptTriangles = 0;
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         const auto& T = mesh.triangles[t];
-        const Tensor2 M = opt.tensor == TriangleTensor::CornerMean
+        const Tensor2 M = canvas->constantMetric ? pm[std::size_t(T[0])]
+                          : opt.tensor == TriangleTensor::CornerMean
                               ? (pm[std::size_t(T[0])] + pm[std::size_t(T[1])] + pm[std::size_t(T[2])]) * (1.0 / 3.0)
                               : triangleTensor(canvas->metric, mesh, t);
         const TriangleFigures f = figures(mesh.vertices[std::size_t(T[0])], mesh.vertices[std::size_t(T[1])],
