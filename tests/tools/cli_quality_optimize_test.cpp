@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 
 using riemesh::test::runCli;
@@ -76,12 +78,80 @@ TEST(CliQuality, ReportsTextJsonAndHistograms) {
 TEST(CliQuality, DiagnosesABrokenMesh) {
     const std::string dir = riemesh::test::scratchDir("quality-bad");
     const std::string mesh = writeGrid(dir, "bad", 4, true);
-    const auto r = runCli("quality " + mesh + " --report " + dir + "/q.json");
-    EXPECT_EQ(r.status, 1);
+    const auto r = runCli("quality " + mesh + " --report " + dir + "/q.json --png " + dir + "/q.png");
+    EXPECT_EQ(r.status, 3) << r.err;  // invalid mesh; the report is still written
     EXPECT_NE(r.out.find("valid mesh:        NO"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("inverted"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("1 inverted (clockwise) triangle(s): 0\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("measured:          32 of 32 triangles; inverted ones count with q < 0"), std::string::npos)
+        << r.out;
+    EXPECT_NE(r.err.find("bad.ele: invalid mesh"), std::string::npos) << r.err;
     const nlohmann::json j = readJson(dir + "/q.json");
     EXPECT_FALSE(j["valid"].get<bool>());
+    EXPECT_EQ(j["problems"]["inverted"]["count"], 1);
+    EXPECT_EQ(j["problems"]["inverted"]["triangles"], nlohmann::json::array({0}));
+    EXPECT_LT(j["q"]["min"].get<double>(), 0);
+    EXPECT_GT(fs::file_size(dir + "/q.png"), 1000u);
+    EXPECT_NE(runCli("quality --help").out.find("3 invalid mesh"), std::string::npos);
+}
+
+namespace {
+
+const std::string kMalformed = std::string(RIEMESH_TEST_DATA) + "/malformed/";
+
+/// A bad mesh of tests/data/malformed/, what `riemesh quality` must count, and one line it must print.
+struct BadMesh {
+    std::string file;
+    std::map<std::string, int> counts;  ///< problem kind -> count; kinds not listed must be 0
+    std::string line;
+    std::size_t measured;
+};
+
+const std::vector<BadMesh> kBadMeshes = {
+    {"clockwise.ele", {{"inverted", 2}}, "2 inverted (clockwise) triangle(s): 0 1\n", 2},
+    {"nonmanifold.ele", {{"nonManifoldEdges", 3}}, "3 non-manifold or inconsistently oriented edge(s): 0-1 0-2 1-2\n", 3},
+    {"bad_ele_index.ele", {{"outOfRange", 1}, {"unreferenced", 1}}, "1 triangle(s) with a vertex index out of range: 1\n", 1},
+    {"degenerate.ele", {{"degenerate", 1}}, "1 degenerate (zero-area) triangle(s): 1\n", 2},
+    {"repeated_corner.ele", {{"repeatedVertex", 1}}, "1 triangle(s) using one vertex twice: 2\n", 2},
+    {"bad_node_tag.msh", {{"outOfRange", 1}, {"unreferenced", 1}}, "1 unreferenced vertex(es): 2\n", 0},
+    {"mixed.msh",
+     {{"outOfRange", 1}, {"repeatedVertex", 1}, {"inverted", 1}, {"degenerate", 1}, {"nonManifoldEdges", 3}, {"unreferenced", 2}},
+     "2 unreferenced vertex(es): 7 11\n", 5},
+};
+
+}  // namespace
+
+TEST(CliQuality, CountsEveryKindOfProblemInTextAndJson) {
+    const std::string dir = riemesh::test::scratchDir("quality-malformed");
+    for (const BadMesh& b : kBadMeshes) {
+        SCOPED_TRACE(b.file);
+        const auto r = runCli("quality " + kMalformed + b.file + " --report " + dir + "/q.json --png " + dir + "/q.png");
+        EXPECT_EQ(r.status, 3) << r.err;
+        EXPECT_NE(r.out.find("    " + b.line), std::string::npos) << r.out;
+        const nlohmann::json j = readJson(dir + "/q.json");
+        EXPECT_FALSE(j["valid"].get<bool>());
+        EXPECT_EQ(j["measuredTriangles"], b.measured);
+        for (const auto& [kind, problem] : j["problems"].items()) {
+            const int want = b.counts.count(kind) ? b.counts.at(kind) : 0;
+            EXPECT_EQ(problem["count"], want) << kind;
+            if (want > 0 && kind != "badAttributes") EXPECT_EQ(problem.size(), 2u) << kind << ": no listed indices";
+        }
+        EXPECT_TRUE(fs::exists(dir + "/q.png"));
+        fs::remove(dir + "/q.json");
+        fs::remove(dir + "/q.png");
+    }
+    runCli("quality " + kMalformed + "mixed.msh --report " + dir + "/m.json");
+    const nlohmann::json mixed = readJson(dir + "/m.json");
+    EXPECT_EQ(mixed["problems"]["nonManifoldEdges"]["edges"], nlohmann::json::parse("[[0, 1], [0, 2], [1, 2]]"));
+    EXPECT_EQ(mixed["problems"]["unreferenced"]["vertices"], nlohmann::json::parse("[7, 11]"));
+    EXPECT_EQ(mixed["skippedTriangles"], 2);
+}
+
+TEST(CliQuality, UnreadableFileIsAnInputError) {
+    const std::string dir = riemesh::test::scratchDir("quality-unreadable");
+    const auto r = runCli("quality " + kMalformed + "truncated.msh --report " + dir + "/q.json");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("truncated.msh:"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/q.json"));
 }
 
 TEST(CliOptimize, OdtImprovesTheMeshAndWritesIt) {
@@ -126,4 +196,26 @@ TEST(CliOptimize, RefusesBadMeshesAndBadUsage) {
     EXPECT_EQ(runCli("optimize " + good + " -o " + dir + "/out.ele --angles 70,120").status, 1);     // out of range
     EXPECT_EQ(runCli("optimize " + good + " -o " + dir + "/out.xyz --odt 2").status, 1);             // format
     EXPECT_FALSE(fs::exists(dir + "/out.ele"));
+}
+
+TEST(CliOptimize, RefusesEveryKindOfBrokenMeshWithoutWritingOutput) {
+    const std::string dir = riemesh::test::scratchDir("optimize-malformed");
+    std::vector<std::string> files;
+    for (const BadMesh& b : kBadMeshes) files.push_back(kMalformed + b.file);
+    core::TriMesh spare = core::readMesh(writeGrid(dir, "spare", 3));
+    spare.vertices.push_back({5, 5});  // unreferenced vertex only
+    core::writeMesh(dir + "/spare.ele", spare);
+    files.push_back(dir + "/spare.ele");
+    for (const std::string& f : files) {
+        SCOPED_TRACE(f);
+        const auto r = runCli("optimize " + f + " -o " + dir + "/out.msh --odt 2 --report " + dir + "/o.json");
+        EXPECT_EQ(r.status, 1);
+        EXPECT_EQ(r.err.rfind("riemesh: " + f, 0), 0u) << r.err;  // names the file first
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;  // one line
+        EXPECT_TRUE(r.err.find("invalid mesh: ") != std::string::npos || r.err.find(" uses ") != std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(dir + "/out.msh"));
+        EXPECT_FALSE(fs::exists(dir + "/o.json"));
+    }
+    EXPECT_NE(runCli("optimize " + dir + "/spare.ele -o " + dir + "/out.msh --odt 2").err.find("1 unreferenced vertex(es): 16"),
+              std::string::npos);
 }

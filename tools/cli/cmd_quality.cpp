@@ -2,13 +2,19 @@
 /// `riemesh quality MESH [--metric ...] [--target L] [--report r.json] [--png hist.png]`:
 /// quality of a mesh in a metric (core/mesh_quality.hpp) as text, JSON and histograms, and a
 /// diagnosis of broken meshes (core::checkMesh): problems are reported, not hidden.
+///
+/// The mesh is read without validation (core::MeshReadOptions), so inverted, degenerate and
+/// repeated-corner triangles, corners out of range, non-manifold edges and unreferenced vertices
+/// are all counted and listed (text, and "problems" in the JSON report), and the measurable part
+/// is measured (core::measureQuality skips triangles with bad corners). Exit status: 0 for a
+/// valid mesh, 3 for an invalid one (the report and histograms are still written), 1 when the
+/// file cannot be read (bad syntax), 2 for a usage error.
 
 #include "command.hpp"
 #include "metric_spec.hpp"
 #include "quality_json.hpp"
 
 #include "riemesh/core/atomic_file.hpp"
-#include "riemesh/core/error.hpp"
 #include "riemesh/core/mesh_io.hpp"
 #include "riemesh/imaging/image_io.hpp"
 #include "riemesh/imaging/quality_picture.hpp"
@@ -17,11 +23,14 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 
 namespace riemesh::cli {
 
 namespace {
+
+constexpr int kInvalidMesh = 3;  ///< exit status when the mesh is invalid (the report is still written)
 
 struct QualityArgs {
     std::string input, report, png;
@@ -34,6 +43,12 @@ void printDistribution(const char* name, const core::Distribution& d) {
                 d.p50, d.p95, d.max);
 }
 
+/// "    2 inverted (clockwise) triangle(s): 0 3", one line per problem kind present (MeshCheck::summary).
+void printProblems(const core::MeshCheck& check) {
+    std::istringstream lines(check.summary());
+    for (std::string line; std::getline(lines, line);) std::printf("    %s\n", line.c_str());
+}
+
 void printReport(const std::string& path, const core::QualityReport& q, const core::MeshCheck& check,
                  const std::string& metricName, double target) {
     std::printf("%s: %zu vertices, %zu triangles, %zu edges (metric %s, target edge length %g)\n", path.c_str(),
@@ -41,10 +56,14 @@ void printReport(const std::string& path, const core::QualityReport& q, const co
     if (check.ok()) {
         std::printf("  valid mesh:        yes\n");
     } else {
-        std::string s = check.summary();
-        for (std::size_t i = 0; (i = s.find('\n', i)) != std::string::npos && i + 1 < s.size();) s.replace(i, 1, "\n                     ");
-        std::printf("  valid mesh:        NO\n                     %s", s.c_str());
+        std::printf("  valid mesh:        NO (triangle and vertex indices from 0, in file order)\n");
+        printProblems(check);
+        std::printf("  measured:          %zu of %zu triangles", q.measuredTriangles, q.triangleCount);
+        if (q.skippedTriangles) std::printf("; %zu skipped (a corner out of range or repeated)", q.skippedTriangles);
+        if (check.inverted) std::printf("; inverted ones count with q < 0");
+        std::printf("\n");
     }
+    if (q.measuredTriangles == 0) return;
     printDistribution("q", q.q);
     printDistribution("min angle (deg)", q.minAngleDeg);
     printDistribution("max angle (deg)", q.maxAngleDeg);
@@ -54,22 +73,23 @@ void printReport(const std::string& path, const core::QualityReport& q, const co
     std::printf("  edges in [L/sqrt2, L sqrt2]: %.2f %%\n", 100 * q.shareEdgesNearTarget);
 }
 
-/// Reads the mesh; a mesh the reader rejects as invalid is reported (text and JSON) before
-/// the error is passed on, so the command doubles as a diagnosis tool.
-core::TriMesh readForDiagnosis(const QualityArgs& a) {
-    try {
-        return core::readMesh(a.input);
-    } catch (const core::InputError& e) {
-        const std::string what = e.what();
-        if (what.find("invalid mesh") == std::string::npos) throw;
-        std::printf("%s: cannot be measured\n  valid mesh:        NO\n  problems:          %s\n", a.input.c_str(),
-                    what.c_str());
-        if (!a.report.empty())
-            core::writeFileAtomically(a.report, [&](std::ostream& out) {
-                out << nlohmann::json{{"mesh", a.input}, {"valid", false}, {"problems", what}}.dump(2) << "\n";
-            });
-        throw;
-    }
+void writeReport(const QualityArgs& a, const core::QualityReport& q, const core::MeshCheck& check,
+                 const std::string& metricName) {
+    nlohmann::json j = qualityJson(q, check);
+    j["mesh"] = a.input;
+    j["metric"] = metricName;
+    j["targetLength"] = a.quality.targetLength;
+    j["problems"] = problemsJson(check);
+    core::writeFileAtomically(a.report, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+    std::printf("  report:            %s\n", a.report.c_str());
+}
+
+void drawHistograms(const QualityArgs& a, const core::QualityReport& q, const std::string& metricName) {
+    imaging::QualityPictureOptions po;
+    po.targetLength = a.quality.targetLength;
+    po.title = a.input + " (metric " + metricName + ")";
+    imaging::writeImage(a.png, imaging::renderQualityHistograms(q, po));
+    std::printf("  histograms:        %s\n", a.png.c_str());
 }
 
 }  // namespace
@@ -86,6 +106,10 @@ void registerQuality(CLI::App& app, const Context& ctx) {
     cmd->add_option("--bins", a->quality.histogramBins, "histogram bins")->check(CLI::Range(1, 1000));
     cmd->add_option("--edge-samples", a->quality.edgeSamples, "pieces per edge for integrated metric lengths")
         ->check(CLI::Range(1, 1000));
+    cmd->footer("An invalid mesh (inverted, degenerate or repeated-corner triangles, corners out of range, non-manifold\n"
+                "edges, unreferenced vertices) is diagnosed: every kind is counted and its first triangles / vertices\n"
+                "listed (indices from 0), and the rest is measured. Exit status: 0 valid mesh, 3 invalid mesh (report\n"
+                "and histograms still written), 1 unreadable file, 2 usage error.");
     cmd->callback([a, &ctx]() {
         if (!a->png.empty() && std::filesystem::path(a->png).extension() != ".png")
             throw UsageError("quality: --png must name a .png file, got '" + a->png + "'");
@@ -97,7 +121,7 @@ void registerQuality(CLI::App& app, const Context& ctx) {
         core::TriMesh mesh;
         {
             Stage s(ctx, "read " + a->input);
-            mesh = readForDiagnosis(*a);
+            mesh = core::readMesh(a->input, {.validate = false});
         }
         const core::MeshCheck check = core::checkMesh(mesh);
         core::QualityReport q;
@@ -109,21 +133,13 @@ void registerQuality(CLI::App& app, const Context& ctx) {
         printReport(a->input, q, check, metricName, a->quality.targetLength);
         if (!a->report.empty()) {
             Stage s(ctx, "write " + a->report);
-            nlohmann::json j = qualityJson(q, check);
-            j["mesh"] = a->input;
-            j["metric"] = metricName;
-            j["targetLength"] = a->quality.targetLength;
-            core::writeFileAtomically(a->report, [&](std::ostream& out) { out << j.dump(2) << "\n"; });
-            std::printf("  report:            %s\n", a->report.c_str());
+            writeReport(*a, q, check, metricName);
         }
         if (!a->png.empty()) {
             Stage s(ctx, "draw " + a->png);
-            imaging::QualityPictureOptions po;
-            po.targetLength = a->quality.targetLength;
-            po.title = a->input + " (metric " + metricName + ")";
-            imaging::writeImage(a->png, imaging::renderQualityHistograms(q, po));
-            std::printf("  histograms:        %s\n", a->png.c_str());
+            drawHistograms(*a, q, metricName);
         }
+        if (!check.ok()) throw ExitStatus(kInvalidMesh, a->input + ": invalid mesh (problems listed above)");
     });
 }
 

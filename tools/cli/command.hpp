@@ -6,8 +6,9 @@
 /// A subcommand registers itself on the top-level CLI11 app, declares its options, and
 /// does its work in the CLI11 callback. It reports bad input by throwing
 /// riemesh::core::InputError (exit status 1) and usage errors by throwing CLI::ValidationError
-/// or UsageError below (exit status 2). Outputs are written through core's atomic writers so a
-/// failed run leaves no partial file.
+/// or UsageError below (exit status 2). A command that did its work but must still end with a
+/// non-zero status (`quality` on an invalid mesh: 3) throws ExitStatus. Outputs are written
+/// through core's atomic writers so a failed run leaves no partial file.
 
 #include <CLI/CLI.hpp>
 
@@ -22,6 +23,17 @@ namespace riemesh::cli {
 class UsageError : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
+};
+
+/// The command finished (its outputs are written) but ends with exit status `status()`;
+/// main prints "riemesh: <what>" on stderr.
+class ExitStatus : public std::runtime_error {
+public:
+    ExitStatus(int status, const std::string& what) : std::runtime_error(what), status_(status) {}
+    int status() const { return status_; }
+
+private:
+    int status_;
 };
 
 /// Shared state of one `riemesh` invocation.

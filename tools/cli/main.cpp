@@ -106,6 +106,9 @@ int main(int argc, char** argv) {
     } catch (const riemesh::core::InputError& e) {
         std::fprintf(stderr, "riemesh: %s\n", e.what());
         return 1;
+    } catch (const riemesh::cli::ExitStatus& e) {
+        std::fprintf(stderr, "riemesh: %s\n", e.what());
+        return e.status();
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "riemesh: out of memory (the input is too large for this machine)\n");
         return 1;

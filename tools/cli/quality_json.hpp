@@ -16,7 +16,11 @@ nlohmann::json distributionJson(const core::Distribution& d);
 /// Counts of every problem kind, "valid", and the first bad triangles.
 nlohmann::json checkJson(const core::MeshCheck& c);
 
-/// vertices, triangles, edges, interiorVertices, shareEdgesNearTarget, the distributions of
+/// One entry per problem kind (core::MeshCheck::problems()): {"count": n, <listedAs>: [first
+/// indices]}, vertex pairs [a, b] for edges; kinds with count 0 hold only the count.
+nlohmann::json problemsJson(const core::MeshCheck& c);
+
+/// vertices, triangles, measuredTriangles, skippedTriangles, edges, interiorVertices, shareEdgesNearTarget, the distributions of
 /// q, minAngleDeg, maxAngleDeg, radiusEdge, edgeLength, valence, and "check".
 nlohmann::json qualityJson(const core::QualityReport& q, const core::MeshCheck& c);
 
