@@ -93,6 +93,14 @@ void report(const ImageApproximationOptions& o, const char* stage) {
     if (o.progress) o.progress(stage);
 }
 
+/// Renders r.mesh with its vertex values at the input size; sets r.rendering, r.psnr and r.ssim.
+void renderAndScore(const ImageValues& image, const PixelMap& map, ImageApproximationResult& r) {
+    r.rendering = toMat8(renderPiecewiseLinear(r.mesh, map, r.mesh.attributes, image.channels));
+    const cv::Mat reference = toMat8(image);
+    r.psnr = psnr(reference, r.rendering);
+    r.ssim = ssim(reference, r.rendering);
+}
+
 }  // namespace
 
 ImageApproximationResult approximateImage(const ImageValues& image, const ImageApproximationOptions& o) {
@@ -105,7 +113,7 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     auto t = Clock::now();
     ImageMetricOptions mo = o.metric;
     mo.budget.vertices = double(sampled);
-    const ImageMetricResult metric = imageMetric(image, mo);
+    ImageMetricResult metric = imageMetric(image, mo);
     r.meanAnisotropy = metric.meanAnisotropy;
     r.timings.metric = since(t);
 
@@ -144,13 +152,18 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
 
     report(o, "render");
     t = Clock::now();
-    const PixelMap map = rasterizeMesh(r.mesh, image.width, image.height);
-    r.rendering = toMat8(renderPiecewiseLinear(r.mesh, map, r.mesh.attributes, image.channels));
-    const cv::Mat reference = toMat8(image);
-    r.psnr = psnr(reference, r.rendering);
-    r.ssim = ssim(reference, r.rendering);
+    renderAndScore(image, rasterizeMesh(r.mesh, image.width, image.height), r);
     r.timings.render = since(t);
+    if (o.keepMetric) r.metric = std::move(metric.metric);
     return r;
+}
+
+void refitImageApproximation(const ImageValues& image, FitMethod fit, ImageApproximationResult& r) {
+    const PixelMap map = rasterizeMesh(r.mesh, image.width, image.height);
+    FitOptions fo;
+    fo.method = fit;
+    storeVertexValues(r.mesh, fitVertexValues(r.mesh, map, image, fo));
+    renderAndScore(image, map, r);
 }
 
 }  // namespace riemesh::imaging

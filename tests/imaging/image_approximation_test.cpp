@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace riemesh;
@@ -81,6 +82,22 @@ TEST(ImageApproximation, MeshCoversThePixelRectangleAndMeetsTheBudget) {
     for (std::size_t t = 0; t < r.mesh.triangleCount(); ++t) area += 0.5 * r.mesh.doubleArea(t);
     EXPECT_NEAR(area, 79.0 * 49.0, 1e-6);
     EXPECT_GT(r.psnr, r.psnrBeforeImprove);
+    EXPECT_GT(r.ssim, 0.5);
+}
+
+TEST(ImageApproximation, KeepsTheMetricAndRefitsAnEditedMesh) {
+    const auto img = makeImage(80, 50, 1, [](int r, int c, int) { return 128 + 100 * std::sin(0.3 * c) * std::cos(0.2 * r); });
+    imaging::ImageApproximationOptions o;
+    o.vertices = 300;
+    EXPECT_EQ(imaging::approximateImage(img, o).metric.geometry().size(), 0u);  // not kept by default
+    o.keepMetric = true;
+    auto r = imaging::approximateImage(img, o);
+    EXPECT_EQ(r.metric.geometry().width, 80);
+    EXPECT_EQ(r.metric.geometry().height, 50);
+    const double psnr = r.psnr;
+    std::fill(r.mesh.attributes.begin(), r.mesh.attributes.end(), 0.0);  // an "edit" that spoils the values
+    imaging::refitImageApproximation(img, o.fit, r);
+    EXPECT_NEAR(r.psnr, psnr, 0.05);
     EXPECT_GT(r.ssim, 0.5);
 }
 

@@ -2,7 +2,10 @@
 // no output files).
 #include "run_cli.hpp"
 
+#include "riemesh/core/mesh_io.hpp"
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -63,6 +66,35 @@ TEST(CliImage, DefaultsWriteSvgRenderingAndReportNextToTheInput) {
     char sig[4] = {};
     png.read(sig, 4);
     EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+    fs::remove_all(d);
+}
+
+TEST(CliImage, OptimisationStepsKeepTheRectangleAndReportPsnr) {
+    const std::string d = scratchDir("cli_image_optimize");
+    writePgm(d + "/edge.pgm", 64, 48);
+    const auto r = runCli("image edge.pgm -n 200 -q --flips --odt 3 --mesh m.msh", d);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("odt smoothing: "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("(vertex values fitted again)"), std::string::npos) << r.out;
+    const riemesh::core::TriMesh m = riemesh::core::readMesh(d + "/m.msh");
+    ASSERT_TRUE(riemesh::core::checkMesh(m).ok()) << riemesh::core::checkMesh(m).summary();
+    double area = 0;  // the triangles tile the pixel-centre rectangle [0, 63] x [0, 47]
+    for (const auto& t : m.triangles) area += 0.5 * riemesh::core::orient2d(m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]);
+    EXPECT_NEAR(area, 63.0 * 47.0, 1e-6);
+    for (const auto& p : m.vertices) {
+        EXPECT_TRUE(p.x() >= 0 && p.x() <= 63 && p.y() >= 0 && p.y() <= 47) << p.transpose();
+    }
+    for (const riemesh::core::Point2 corner : {riemesh::core::Point2(0, 0), riemesh::core::Point2(63, 0),
+                                               riemesh::core::Point2(63, 47), riemesh::core::Point2(0, 47)})
+        EXPECT_NE(std::find(m.vertices.begin(), m.vertices.end(), corner), m.vertices.end()) << corner.transpose();
+    std::ifstream in(d + "/edge.report.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    ASSERT_TRUE(j.contains("optimize"));
+    EXPECT_EQ(j["optimize"]["steps"].size(), 2u);
+    EXPECT_GT(j["optimize"]["psnrBeforeDb"].get<double>(), 10);
+    EXPECT_DOUBLE_EQ(j["optimize"]["psnrAfterDb"].get<double>(), j["psnrDb"].get<double>());
+    EXPECT_EQ(j["triangles"].get<std::size_t>(), m.triangles.size());
+    EXPECT_EQ(runCli("image edge.pgm -n 200 -q --angles 20", d).status, 2);  // MIN,MAX
     fs::remove_all(d);
 }
 

@@ -4,9 +4,13 @@
 /// rendering of the piecewise-linear result, a JSON report and optionally the mesh with its
 /// vertex colours (R, G, B or grey attributes on the 8-bit scale). Defaults: next to the input
 /// (or in --outdir) as STEM.svg, STEM.render.png, STEM.report.json. All outputs or none.
+/// With --remesh / --flips / --odt / --cpt / --angles, the steps of optimize_steps.hpp then run on
+/// the triangulation in the image's metric (rectangle corners fixed, boundary vertices sliding
+/// along the sides), the vertex values are fitted again and every output describes that mesh.
 
 #include "command.hpp"
 #include "image_input.hpp"
+#include "optimize_steps.hpp"
 #include "outputs.hpp"
 
 #include "riemesh/core/error.hpp"
@@ -43,6 +47,7 @@ struct ImageCmdArgs {
     double insertFraction = 0.5;
     int flipRounds = 4;
     bool quiet = false;
+    OptimizeSteps steps;
 };
 
 double peakMemoryMB() {
@@ -120,6 +125,25 @@ void writeAll(const ImageCmdArgs& a, const imaging::ImageApproximationResult& r,
     out.commit();
 }
 
+/// The optimisation steps on the triangulation in the image's metric, then the fit again;
+/// returns {"psnrBeforeDb", "psnrAfterDb", "steps", "before", "after"} for the report.
+nlohmann::json optimizeApproximation(const ImageCmdArgs& a, const imaging::ImageValues& values, imaging::FitMethod fit,
+                                     imaging::ImageApproximationResult& r, const Context& ctx) {
+    const double psnrBefore = r.psnr;
+    OptimizeSetting setting;
+    setting.metric = &r.metric;
+    std::printf("optimising the triangulation of %s in its metric:\n", a.input.c_str());
+    nlohmann::json j = optimizeMesh(a.steps, r.mesh, setting, ctx).json();
+    {
+        Stage s(ctx, "fit again");
+        imaging::refitImageApproximation(values, fit, r);
+    }
+    std::printf("  PSNR %.2f dB -> %.2f dB (vertex values fitted again)\n", psnrBefore, r.psnr);
+    j["psnrBeforeDb"] = psnrBefore;
+    j["psnrAfterDb"] = r.psnr;
+    return j;
+}
+
 void addOptions(CLI::App* cmd, ImageCmdArgs& a) {
     cmd->add_option("input", a.input, "input image (png, jpg, tif, ...; 8/16-bit, grey/colour; alpha composited on white)")
         ->required();
@@ -141,6 +165,7 @@ void addOptions(CLI::App* cmd, ImageCmdArgs& a) {
     cmd->add_option("--report", a.report, "JSON report (default STEM.report.json)");
     cmd->add_option("--outdir", a.outdir, "directory for the default outputs (default: the input's directory)");
     cmd->add_flag("-q,--quiet", a.quiet, "no progress on stderr");
+    addOptimizeOptions(*cmd, a.steps);
 }
 
 }  // namespace
@@ -153,12 +178,14 @@ void registerImage(CLI::App& app, const Context& ctx) {
         const auto start = std::chrono::steady_clock::now();
         auto seconds = [](auto t0) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
         if (a->fit != "l2" && a->fit != "interpolate") throw UsageError("image: --fit must be l2 or interpolate");
+        a->steps.checkUsage("image");
         imaging::ImageApproximationOptions o;
         o.metric.kind = imaging::imageMetricKindFromName(a->metric);
         o.metric.budget.maxAnisotropy = a->anisotropy;
         o.fit = a->fit == "l2" ? imaging::FitMethod::LeastSquares : imaging::FitMethod::Interpolate;
         o.insertFraction = a->insertFraction;
         o.flipRounds = a->flipRounds;
+        o.keepMetric = a->steps.any();
         defaultOutputs(*a);
         if (!a->quiet) o.progress = [](const std::string& s) { std::fprintf(stderr, "riemesh image: %s...\n", s.c_str()); };
         const ImageInput in = readImageInput(a->input, ctx);
@@ -174,7 +201,10 @@ void registerImage(CLI::App& app, const Context& ctx) {
             Stage s(ctx, "approximate");
             r = imaging::approximateImage(values, o);
         }
+        nlohmann::json optimized;
+        if (a->steps.any()) optimized = optimizeApproximation(*a, values, o.fit, r, ctx);
         nlohmann::json report = reportOf(*a, r, image, readSeconds, seconds(start));
+        if (!optimized.is_null()) report["optimize"] = optimized;
         {
             Stage s(ctx, "write");
             writeAll(*a, r, report);

@@ -39,6 +39,9 @@ struct ImageApproximationOptions {
     double relocationStepPx = 2.0;       ///< largest relocation step, pixels
     int samplingSpacingPx = 4;           ///< node spacing of the sampling grid, pixels (1 = every pixel)
     double boundarySpacingFactor = 1.0;  ///< boundary point spacing relative to sqrt(pixels / sampled vertices)
+    /// Keep the sampling metric in ImageApproximationResult::metric (e.g. to optimise the mesh in it);
+    /// off by default, since it holds one tensor per pixel.
+    bool keepMetric = false;
     /// Called with a stage name as each stage starts ("metric", "sampling", ...); may be empty.
     std::function<void(const std::string&)> progress;
 };
@@ -61,11 +64,18 @@ struct ImageApproximationResult {
     std::size_t flips = 0;             ///< data-dependent flips
     std::size_t relocations = 0;       ///< accepted vertex moves
     double meanAnisotropy = 1;         ///< of the metric (sqrt(l2/l1), mean over pixels)
+    /// With keepMetric: the sampling metric on the pixel grid (pixel units, scaled so that a unit
+    /// mesh has about the sampled vertex count); empty otherwise.
+    core::MetricField metric;
     ImageApproximationTimings timings;
 };
 
 /// Runs the pipeline on `image` (see ImageValues for depth/alpha handling). Throws
 /// core::InputError for an image smaller than 2 x 2 pixels or a budget below 3 or above the pixel count.
 ImageApproximationResult approximateImage(const ImageValues& image, const ImageApproximationOptions& options);
+
+/// After r.mesh was edited (e.g. smoothed or flipped; it must still cover the pixel rectangle):
+/// fits its vertex values anew with `fit` and recomputes r.rendering, r.psnr and r.ssim.
+void refitImageApproximation(const ImageValues& image, FitMethod fit, ImageApproximationResult& r);
 
 }  // namespace riemesh::imaging
