@@ -9,6 +9,8 @@
 //   ideal count ~2,900 triangles (the metric area / (sqrt 3 / 4)); counters: triangles, ideal,
 //   unit-edge share, min / mean quality q; reference FreeFem++ BAMG: 2,861 triangles, 99.9%
 //   unit edges, mean q 0.956, min 0.63, 1.4 s.
+// - BM_AnisotropicSquareOptimized: the same with Lloyd 6, then the steps of `riemesh domain
+//   --flips --odt N` in the metric (valence and metric Delaunay flips, N ODT sweeps; Arg = N).
 // Run one benchmark per process for a meaningful peak: --benchmark_filter=BM_EuclideanHoles
 
 #include "bench_memory.hpp"
@@ -17,7 +19,10 @@
 #include "riemesh/core/mesh_quality.hpp"
 #include "riemesh/refine/conforming_triangulation.hpp"
 #include "riemesh/refine/domain_mesher.hpp"
+#include "riemesh/refine/edge_flips.hpp"
+#include "riemesh/refine/mesh_topology.hpp"
 #include "riemesh/refine/reference_mesher.hpp"
+#include "riemesh/refine/smoothing.hpp"
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -117,6 +122,43 @@ void BM_AnisotropicSquare(benchmark::State& state) {
     state.counters["peak_MB"] = peakMB();
 }
 BENCHMARK(BM_AnisotropicSquare)->Arg(0)->Arg(6)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_AnisotropicSquareOptimized(benchmark::State& state) {
+    core::PolyData pd;
+    pd.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    pd.segments = {{0, 1, 1}, {1, 2, 1}, {2, 3, 1}, {3, 0, 1}};
+    const core::MetricField metric = issueMetric(401);
+    refine::DomainMeshOptions o;
+    o.targetEdge = 1;
+    o.lloydIterations = 6;
+    o.canvas.nodesPerEdge = 2;
+    const core::TriMesh meshed = refine::meshDomain(core::Domain(pd), &metric, o).mesh;
+    core::QualityOptions qo;
+    qo.targetLength = 1;
+    const auto q0 = core::measureQuality(meshed, &metric, qo);
+    core::TriMesh mesh;
+    for (auto _ : state) {
+        refine::HalfEdgeMesh he(meshed);
+        refine::FlipOptions valence;
+        valence.criterion = refine::FlipCriterion::Valence;
+        refine::flipEdges(he, &metric, valence);
+        refine::flipEdges(he, &metric, refine::FlipOptions{});
+        refine::SmoothingOptions so;
+        so.maxIterations = int(state.range(0));
+        refine::Smoother(he, &metric, so).run();
+        mesh = he.toTriMesh();
+    }
+    const auto q = core::measureQuality(mesh, &metric, qo);
+    state.counters["tri"] = double(mesh.triangles.size());
+    state.counters["unit_edges_%_before"] = 100 * q0.shareEdgesNearTarget;
+    state.counters["unit_edges_%"] = 100 * q.shareEdgesNearTarget;
+    state.counters["q_min_before"] = q0.q.min;
+    state.counters["q_min"] = q.q.min;
+    state.counters["q_mean_before"] = q0.q.mean;
+    state.counters["q_mean"] = q.q.mean;
+    state.counters["valid"] = core::checkMesh(mesh).ok();
+}
+BENCHMARK(BM_AnisotropicSquareOptimized)->Arg(0)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
