@@ -107,6 +107,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "riemesh: %s\n", e.what());
         return 1;
     } catch (const riemesh::cli::ExitStatus& e) {
+        std::fflush(stdout);  // the report it refers to comes first, also when both go to one pipe
         std::fprintf(stderr, "riemesh: %s\n", e.what());
         return e.status();
     } catch (const std::bad_alloc&) {
