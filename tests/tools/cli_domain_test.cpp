@@ -99,6 +99,36 @@ TEST(CliDomain, OptimisationKeepsInputVerticesWhereTheBoundaryIsStraight) {
     expectConforming(riemesh::core::readMesh(dir + "/w.msh"), riemesh::core::readPoly(sample("sharp_wedge.poly")));
 }
 
+TEST(CliDomain, RefinementBoundHoldsAfterTheOptimisationSteps) {
+    // ODT raises the mean quality and may push a few triangles below the refinement's angle: the
+    // command repairs them, so --min-angle still holds for the output (key.poly has no angle < 60).
+    const std::string dir = scratchDir("domain_bound");
+    const auto r = runCli("domain " + sample("key.poly") + " --min-angle 32 --size 0.2 --flips --odt 5 -o " + dir +
+                          "/k.msh --report " + dir + "/k.json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto mesh = riemesh::core::readMesh(dir + "/k.msh");
+    expectConforming(mesh, riemesh::core::readPoly(sample("key.poly")));
+    EXPECT_GE(riemesh::core::measureQuality(mesh, nullptr).minAngleDeg.min, 32 - 1e-9);
+    std::ifstream in(dir + "/k.json");
+    const nlohmann::json rep = nlohmann::json::parse(in);
+    EXPECT_GT(rep["optimize"]["bound"]["trianglesAboveAfterSteps"].get<std::size_t>(), 0u) << "no repair exercised";
+    EXPECT_EQ(rep["optimize"]["bound"]["trianglesAboveAtEnd"].get<std::size_t>(), 0u);
+    EXPECT_TRUE(rep["optimize"].contains("repair"));
+    EXPECT_NE(r.out.find("repairing"), std::string::npos) << r.out;
+}
+
+TEST(CliDomain, WithoutASizeNoEdgeLengthShareIsClaimed) {
+    const std::string dir = scratchDir("domain_nosize");
+    const auto r = runCli("domain " + sample("key.poly") + " --min-angle 25 -o " + dir + "/k.msh --report " + dir +
+                          "/k.json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.out.find("edges in [L/sqrt2"), std::string::npos) << r.out;
+    std::ifstream in(dir + "/k.json");
+    const nlohmann::json rep = nlohmann::json::parse(in);
+    EXPECT_TRUE(rep["metric"]["shareEdgesNearTarget"].is_null());
+    EXPECT_TRUE(rep["euclidean"]["shareEdgesNearTarget"].is_null());
+}
+
 TEST(CliDomain, BadInputLeavesNoOutput) {
     const std::string dir = scratchDir("domain_bad");
     const std::string out = dir + "/m.vtk";
@@ -115,6 +145,7 @@ TEST(CliDomain, BadInputLeavesNoOutput) {
         {"--metric euclidean:10x10", "does not cover the domain", 1},
         {"--size 0.01 --max-points 300", "point budget", 1},
         {"--min-angle 20 --max-ratio 2", "either --max-ratio or --min-angle", 2},
+        {"--png picture.jpg", "--png must name a .png file", 2},
     };
     for (const Case& c : cases) {
         const auto r = runCli("domain " + key + " " + c.args + " -o " + out);

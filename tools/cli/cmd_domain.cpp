@@ -10,8 +10,10 @@
 #include "command.hpp"
 #include "metric_spec.hpp"
 #include "optimize_steps.hpp"
+#include "outputs.hpp"
 #include "quality_json.hpp"
 
+#include "riemesh/core/atomic_file.hpp"
 #include "riemesh/core/domain.hpp"
 #include "riemesh/core/error.hpp"
 #include "riemesh/core/mesh_io.hpp"
@@ -24,11 +26,13 @@
 #include <nlohmann/json.hpp>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
+#include <numbers>
+#include <set>
 #include <memory>
 #include <optional>
 #include <string>
@@ -104,8 +108,9 @@ nlohmann::json reportJson(const refine::DomainMeshResult& r, const core::Quality
 
 void writePicture(const std::string& path, const core::Domain& d, const core::MetricField* metric,
                   const refine::DomainMeshResult& r) {
-    refine::CanvasOptions co;
-    co.spacing = r.canvas.spacing;
+    refine::CanvasOptions co;  // the mesher's canvas, refined to about 700 nodes along the longer side
+    const core::Box2 box = d.bounds();
+    co.spacing = std::min(r.canvas.spacing, std::max(box.max.x() - box.min.x(), box.max.y() - box.min.y()) / 700);
     const refine::DomainCanvas cv = refine::makeDomainCanvas(d, metric, co);
     std::vector<fastmarch::Source> src;
     for (const auto& p : r.mesh.vertices) src.push_back(fastmarch::Source{p});
@@ -116,6 +121,7 @@ void writePicture(const std::string& path, const core::Domain& d, const core::Me
             if (t[k] < t[(k + 1) % 3]) overlay.paths.push_back({r.mesh.vertices[t[k]], r.mesh.vertices[t[(k + 1) % 3]]});
     imaging::FieldPictureOptions po;
     po.isoLines = 0;
+    po.yUp = true;  // a domain's +y points up, as in the SVG output
     imaging::writeImage(path, imaging::renderField(f.distance, &f.labels, overlay, po));
 }
 
@@ -137,7 +143,36 @@ std::vector<int> fixedVertices(const core::Domain& d, const refine::DomainMeshRe
     return out;
 }
 
+using PointSet = std::set<std::pair<double, double>>;
+
+/// Positions of the vertices of the triangles next to small input angles (they never move).
+PointSet smallAngleVertices(const refine::DomainMeshResult& r) {
+    PointSet out;
+    for (std::size_t t = 0; t < r.mesh.triangles.size(); ++t)
+        if (r.nearSmallAngle[t])
+            for (int v : r.mesh.triangles[t]) out.emplace(r.mesh.vertices[std::size_t(v)].x(), r.mesh.vertices[std::size_t(v)].y());
+    return out;
+}
+
+/// Triangles above the refinement's radius-edge bound in the metric, not touching a vertex of `exempt`.
+std::size_t boundViolations(const core::TriMesh& mesh, const core::MetricField* metric, double maxRadiusEdge,
+                            const PointSet& exempt) {
+    const core::QualityReport q = core::measureQuality(mesh, metric);
+    std::size_t n = 0;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        if (!(q.triangles[t].radiusEdge > maxRadiusEdge * (1 + 1e-9))) continue;
+        const auto& T = mesh.triangles[t];
+        n += std::none_of(T.begin(), T.end(), [&](int v) {
+            return exempt.count({mesh.vertices[std::size_t(v)].x(), mesh.vertices[std::size_t(v)].y()}) > 0;
+        });
+    }
+    return n;
+}
+
 /// The optimisation steps on the domain mesh, in the domain's metric, input vertices fixed.
+/// Smoothing and flips optimise means, so a few triangles may end above the refinement's bound
+/// (rho* in the metric, i.e. a min angle asin(1 / (2 rho*))): those are then repaired by the
+/// angle-bound step with that min angle, and what remains is reported.
 nlohmann::json optimizeDomainMesh(const DomainArgs& a, const core::Domain& d, const core::MetricField* metric,
                                   const core::QualityOptions& qo, refine::DomainMeshResult& r, const Context& ctx) {
     OptimizeSetting setting;
@@ -145,8 +180,25 @@ nlohmann::json optimizeDomainMesh(const DomainArgs& a, const core::Domain& d, co
     setting.quality = qo;
     setting.printLengths = a.size.has_value();
     setting.fixedVertices = fixedVertices(d, r);
+    const PointSet exempt = smallAngleVertices(r);
     std::printf("optimising the mesh of %s:\n", a.input.c_str());
-    return optimizeMesh(a.steps, r.mesh, setting, ctx).json();
+    nlohmann::json j = optimizeMesh(a.steps, r.mesh, setting, ctx).json();
+    const std::size_t over = boundViolations(r.mesh, metric, r.maxRadiusEdge, exempt);
+    nlohmann::json bound{{"maxRadiusEdge", r.maxRadiusEdge}, {"trianglesAboveAfterSteps", over}};
+    if (over > 0) {
+        OptimizeSteps repair;
+        repair.topology = a.steps.topology;
+        const double minAngle = std::asin(1 / (2 * r.maxRadiusEdge)) * 180 / std::numbers::pi;
+        repair.angles = std::to_string(std::min(minAngle, 59.0)) + ",180";
+        std::printf("  %zu triangles above the radius-edge bound %.4g (min angle %.2f deg): repairing\n", over,
+                    r.maxRadiusEdge, minAngle);
+        j["repair"] = optimizeMesh(repair, r.mesh, setting, ctx).json();
+    }
+    bound["trianglesAboveAtEnd"] = over > 0 ? boundViolations(r.mesh, metric, r.maxRadiusEdge, exempt) : 0;
+    if (bound["trianglesAboveAtEnd"] != 0)
+        std::printf("  warning: %zu triangles stay above the bound\n", bound["trianglesAboveAtEnd"].get<std::size_t>());
+    j["bound"] = bound;
+    return j;
 }
 
 void run(const DomainArgs& a, const Context& ctx) {
@@ -154,6 +206,7 @@ void run(const DomainArgs& a, const Context& ctx) {
     refine::DomainMeshOptions o = meshOptions(a);
     a.steps.checkUsage("domain");
     core::meshFormatOf(a.output);  // refuse a bad extension before the work
+    requireExtension("domain", a.png, ".png", "--png");
     core::Domain d;
     {
         Stage s(ctx, "read " + a.input);
@@ -183,30 +236,31 @@ void run(const DomainArgs& a, const Context& ctx) {
     }
     const core::QualityReport qe = core::measureQuality(r.mesh, nullptr, qo);
     const core::QualityReport qm = metric ? core::measureQuality(r.mesh, &*metric, qo) : qe;
-    {
-        Stage s(ctx, "write " + a.output);
-        core::writeMesh(a.output, r.mesh);
-    }
-    if (!a.png.empty()) {
-        Stage s(ctx, "picture " + a.png);
-        writePicture(a.png, d, metric ? &*metric : nullptr, r);
-    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     nlohmann::json rep = reportJson(r, qe, qm, check, seconds);
     if (!optimized.is_null()) rep["optimize"] = optimized;
-    if (!a.report.empty()) {
-        const std::string tmp = a.report + ".tmp";
-        {
-            std::ofstream out(tmp);
-            out << rep.dump(2) << "\n";
-            if (!out) throw core::InputError(a.report + ": cannot write the report");
-        }
-        std::rename(tmp.c_str(), a.report.c_str());
+    if (!a.size) {  // no target length: the edge-length share would be measured against an arbitrary 1
+        rep["euclidean"]["shareEdgesNearTarget"] = nullptr;
+        rep["metric"]["shareEdgesNearTarget"] = nullptr;
     }
-    std::printf("%s: %zu vertices, %zu triangles, min angle %.2f deg (metric %.2f), max radius-edge %.3f (metric), "
-                "%.1f%% metric edges in [L/sqrt2, L sqrt2], %.2f s, peak %.0f MB\n",
+    OutputSet outputs;
+    outputs.write(a.output, [&] {
+        Stage s(ctx, "write " + a.output);
+        core::writeMesh(a.output, r.mesh);
+    });
+    outputs.write(a.png, [&] {
+        Stage s(ctx, "picture " + a.png);
+        writePicture(a.png, d, metric ? &*metric : nullptr, r);
+    });
+    outputs.write(a.report, [&] {
+        core::writeFileAtomically(a.report, [&](std::ostream& out) { out << rep.dump(2) << "\n"; });
+    });
+    outputs.commit();
+    std::printf("%s: %zu vertices, %zu triangles, min angle %.2f deg (metric %.2f), max radius-edge %.3f (metric), ",
                 a.output.c_str(), r.mesh.vertices.size(), r.mesh.triangles.size(), qe.minAngleDeg.min,
-                qm.minAngleDeg.min, qm.radiusEdge.max, 100 * qm.shareEdgesNearTarget, seconds, peakMemoryMB());
+                qm.minAngleDeg.min, qm.radiusEdge.max);
+    if (a.size) std::printf("%.1f%% metric edges in [L/sqrt2, L sqrt2], ", 100 * qm.shareEdgesNearTarget);
+    std::printf("%.2f s, peak %.0f MB\n", seconds, peakMemoryMB());
 }
 
 }  // namespace
