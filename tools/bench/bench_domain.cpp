@@ -9,19 +9,22 @@
 //   ideal count ~2,900 triangles (the metric area / (sqrt 3 / 4)); counters: triangles, ideal,
 //   unit-edge share, min / mean quality q; reference FreeFem++ BAMG: 2,861 triangles, 99.9%
 //   unit edges, mean q 0.956, min 0.63, 1.4 s.
-// - BM_AnisotropicSquareOptimized: the same with Lloyd 6, then the steps of `riemesh domain
-//   --flips --odt N` in the metric (valence and metric Delaunay flips, N ODT sweeps; Arg = N).
+// - BM_AnisotropicSquareOptimized/L/R: the whole pipeline timed, meshing with L Lloyd
+//   iterations then the steps of `riemesh domain` in the metric: recipe R = 0 is
+//   `--flips --odt 5`, R = 1 is `--remesh 1 --flips --odt 10 --angles 35,110`.
 // Run one benchmark per process for a meaningful peak: --benchmark_filter=BM_EuclideanHoles
 
 #include "bench_memory.hpp"
 
 #include "riemesh/core/domain.hpp"
 #include "riemesh/core/mesh_quality.hpp"
+#include "riemesh/refine/angle_bounds.hpp"
 #include "riemesh/refine/conforming_triangulation.hpp"
 #include "riemesh/refine/domain_mesher.hpp"
 #include "riemesh/refine/edge_flips.hpp"
 #include "riemesh/refine/mesh_topology.hpp"
 #include "riemesh/refine/reference_mesher.hpp"
+#include "riemesh/refine/remeshing.hpp"
 #include "riemesh/refine/smoothing.hpp"
 
 #include <benchmark/benchmark.h>
@@ -123,31 +126,50 @@ void BM_AnisotropicSquare(benchmark::State& state) {
 }
 BENCHMARK(BM_AnisotropicSquare)->Arg(0)->Arg(6)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+/// The optimisation recipes of BM_AnisotropicSquareOptimized (the steps of riemesh domain / optimize).
+void optimiseRecipe(refine::HalfEdgeMesh& he, const core::MetricField& metric, int recipe) {
+    if (recipe == 1) {  // --remesh 1: split / collapse / flip / smooth to unit length
+        refine::RemeshOptions ro;
+        ro.targetLength = 1;
+        refine::Remesher(he, &metric, ro).run();
+    }
+    refine::FlipOptions valence;  // --flips
+    valence.criterion = refine::FlipCriterion::Valence;
+    refine::flipEdges(he, &metric, valence);
+    refine::flipEdges(he, &metric, refine::FlipOptions{});
+    refine::SmoothingOptions so;  // --odt 5 (recipe 0) or 10 (recipe 1)
+    so.maxIterations = recipe == 1 ? 10 : 5;
+    refine::Smoother(he, &metric, so).run();
+    if (recipe == 1) {  // --angles 35,110
+        refine::AngleBoundsOptions ao;
+        ao.minAngleDeg = 35;
+        ao.maxAngleDeg = 110;
+        refine::removeBadAngles(he, &metric, ao);
+    }
+}
+
+/// The whole pipeline, timed: meshDomain with `lloyd` Lloyd iterations, then a recipe:
+/// 0 = --flips --odt 5; 1 = --remesh 1 --flips --odt 10 --angles 35,110.
 void BM_AnisotropicSquareOptimized(benchmark::State& state) {
     core::PolyData pd;
     pd.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     pd.segments = {{0, 1, 1}, {1, 2, 1}, {2, 3, 1}, {3, 0, 1}};
+    const core::Domain dom(pd);
     const core::MetricField metric = issueMetric(401);
     refine::DomainMeshOptions o;
     o.targetEdge = 1;
-    o.lloydIterations = 6;
+    o.lloydIterations = int(state.range(0));
     o.canvas.nodesPerEdge = 2;
-    const core::TriMesh meshed = refine::meshDomain(core::Domain(pd), &metric, o).mesh;
+    core::TriMesh meshed, mesh;
+    for (auto _ : state) {
+        meshed = refine::meshDomain(dom, &metric, o).mesh;
+        refine::HalfEdgeMesh he(meshed);
+        optimiseRecipe(he, metric, int(state.range(1)));
+        mesh = he.toTriMesh();
+    }
     core::QualityOptions qo;
     qo.targetLength = 1;
     const auto q0 = core::measureQuality(meshed, &metric, qo);
-    core::TriMesh mesh;
-    for (auto _ : state) {
-        refine::HalfEdgeMesh he(meshed);
-        refine::FlipOptions valence;
-        valence.criterion = refine::FlipCriterion::Valence;
-        refine::flipEdges(he, &metric, valence);
-        refine::flipEdges(he, &metric, refine::FlipOptions{});
-        refine::SmoothingOptions so;
-        so.maxIterations = int(state.range(0));
-        refine::Smoother(he, &metric, so).run();
-        mesh = he.toTriMesh();
-    }
     const auto q = core::measureQuality(mesh, &metric, qo);
     state.counters["tri"] = double(mesh.triangles.size());
     state.counters["unit_edges_%_before"] = 100 * q0.shareEdgesNearTarget;
@@ -157,8 +179,14 @@ void BM_AnisotropicSquareOptimized(benchmark::State& state) {
     state.counters["q_mean_before"] = q0.q.mean;
     state.counters["q_mean"] = q.q.mean;
     state.counters["valid"] = core::checkMesh(mesh).ok();
+    state.counters["peak_MB"] = peakMB();
 }
-BENCHMARK(BM_AnisotropicSquareOptimized)->Arg(0)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_AnisotropicSquareOptimized)
+    ->Args({6, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 
