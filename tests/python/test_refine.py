@@ -66,6 +66,38 @@ class MeshTest(unittest.TestCase):
         self.assertTrue((orient(s.vertices, s.triangles) > 0).all())
         self.assertGreaterEqual(riemesh.quality(s.vertices, s.triangles)["summary"]["q"]["mean"], q0 - 1e-9)
 
+    def test_remesh_reaches_the_target_length_in_the_metric(self):
+        m = riemesh.Metric.constant(65, 65)
+        v, t = riemesh.triangulate(m, n=40)
+        r = riemesh.remesh(v, t, target_length=4.0)
+        self.assertTrue((orient(r.vertices, r.triangles) > 0).all())
+        share = riemesh.quality(r.vertices, r.triangles, target_length=4.0)["summary"]["share_edges_near_target"]
+        self.assertGreaterEqual(share, 0.9)
+        self.assertAlmostEqual(r.info["share_near_target"][-1], share, delta=0.05)
+        self.assertGreater(r.info["splits"], 0)
+
+    def test_repair_angles_removes_bad_angles(self):
+        # A 7 x 7 grid of [0, 10]^2 cut along diagonals, interior nodes jittered: 23 triangles
+        # have an angle outside [30, 100] degrees.
+        n = 7
+        xs = np.linspace(0, 10, n)
+        v = np.array([[x, y] for y in xs for x in xs])
+        rng = np.random.default_rng(3)
+        for i in range(1, n - 1):
+            for j in range(1, n - 1):
+                v[i * n + j] += rng.uniform(-0.6, 0.6, 2)
+        t = []
+        for i in range(n - 1):
+            for j in range(n - 1):
+                a = i * n + j
+                t += [[a, a + 1, a + n + 1], [a, a + n + 1, a + n]]
+        r = riemesh.repair_angles(v, np.array(t), min_angle_deg=30, max_angle_deg=100)
+        self.assertTrue((orient(r.vertices, r.triangles) > 0).all())
+        self.assertGreater(r.info["bad_before"], 10)
+        self.assertEqual(r.info["bad_after"], 0)
+        angles = riemesh.quality(r.vertices, r.triangles)["summary"]
+        self.assertGreaterEqual(angles["min_angle_deg"]["min"], 30 - 1e-9)
+        self.assertLessEqual(angles["max_angle_deg"]["max"], 100 + 1e-9)
 
 if __name__ == "__main__":
     unittest.main()

@@ -1,6 +1,7 @@
 /// \file bind_refine.cpp
 /// Bindings of riemesh::refine: farthest point sampling, farthest point triangulation, domain
-/// meshing (anisotropic Delaunay refinement), mesh optimisation (smoothing, edge flips).
+/// meshing (anisotropic Delaunay refinement), mesh optimisation (smoothing, edge flips,
+/// split / collapse remeshing, angle repair).
 #include "arrays.hpp"
 
 #include "riemesh/core/domain.hpp"
@@ -13,7 +14,9 @@
 #define RIEMESH_PY_DOMAIN 1
 #endif
 #if __has_include("riemesh/refine/smoothing.hpp") && __has_include("riemesh/refine/edge_flips.hpp")
+#include "riemesh/refine/angle_bounds.hpp"
 #include "riemesh/refine/edge_flips.hpp"
+#include "riemesh/refine/remeshing.hpp"
 #include "riemesh/refine/smoothing.hpp"
 #define RIEMESH_PY_OPTIMIZE 1
 #endif
@@ -77,6 +80,21 @@ SmoothingMethod smoothingMethodOf(const std::string& s) {
     if (s == "odt") return SmoothingMethod::Odt;
     if (s == "cpt") return SmoothingMethod::Cpt;
     throw py::value_error("method: expected 'odt' or 'cpt', got '" + s + "'");
+}
+
+/// Runs `op` (returning a result with a `stop`) on the mesh of (vertices, triangles) without
+/// the GIL, then returns the edited mesh with info = {"stop": ..., what `fill` adds}.
+template <class Op, class Fill>
+PyMesh editMesh(const py::object& vertices, const py::object& triangles, Op&& op, Fill&& fill) {
+    core::TriMesh mesh = toMesh(vertices, triangles);
+    const auto r = [&] {
+        py::gil_scoped_release nogil;
+        return op(mesh);
+    }();
+    py::dict info;
+    info["stop"] = std::string(toString(r.stop));
+    fill(r, info);
+    return toPyMesh(std::move(mesh), info);
 }
 #endif
 
@@ -213,23 +231,18 @@ seconds. ValueError for a bad domain/metric, min angle > 34, or an exhausted poi
         "smooth",
         [](const py::object& vertices, const py::object& triangles, const MetricField* metric, const std::string& method,
            int iterations, bool flips) {
-            core::TriMesh mesh = toMesh(vertices, triangles);
             SmoothingOptions o;
             o.method = smoothingMethodOf(method);
             o.maxIterations = iterations;
             o.flips = flips;
-            SmoothingResult r;
-            {
-                py::gil_scoped_release nogil;
-                r = smoothMesh(mesh, metric, o);
-            }
-            py::dict info;
-            info["stop"] = std::string(toString(r.stop));
-            info["iterations"] = r.iterations;
-            info["energies"] = r.energies;
-            info["moves"] = r.moves;
-            info["flips"] = r.flips;
-            return toPyMesh(std::move(mesh), info);
+            return editMesh(
+                vertices, triangles, [&](core::TriMesh& mesh) { return smoothMesh(mesh, metric, o); },
+                [](const SmoothingResult& r, py::dict& info) {
+                    info["iterations"] = r.iterations;
+                    info["energies"] = r.energies;
+                    info["moves"] = r.moves;
+                    info["flips"] = r.flips;
+                });
         },
         py::arg("vertices"), py::arg("triangles"), py::arg("metric") = nullptr, py::arg("method") = "odt",
         py::arg("iterations") = 10, py::arg("flips") = true,
@@ -242,24 +255,76 @@ moves, flips.)doc");
     m.def(
         "flip_edges",
         [](const py::object& vertices, const py::object& triangles, const MetricField* metric, const std::string& crit) {
-            core::TriMesh mesh = toMesh(vertices, triangles);
             FlipOptions o;
             require(crit == "delaunay" || crit == "valence", "criterion: expected 'delaunay' or 'valence', got '" + crit + "'");
             o.criterion = crit == "delaunay" ? FlipCriterion::MetricDelaunay : FlipCriterion::Valence;
-            FlipResult r;
-            {
-                py::gil_scoped_release nogil;
-                r = flipEdges(mesh, metric, o);
-            }
-            py::dict info;
-            info["stop"] = std::string(toString(r.stop));
-            info["flips"] = r.flips;
-            info["sweeps"] = r.sweeps;
-            return toPyMesh(std::move(mesh), info);
+            return editMesh(
+                vertices, triangles, [&](core::TriMesh& mesh) { return flipEdges(mesh, metric, o); },
+                [](const FlipResult& r, py::dict& info) {
+                    info["flips"] = r.flips;
+                    info["sweeps"] = r.sweeps;
+                });
         },
         py::arg("vertices"), py::arg("triangles"), py::arg("metric") = nullptr, py::arg("criterion") = "delaunay",
         "flip_edges(vertices (N, 2), triangles (M, 3), metric=None, criterion='delaunay'|'valence') -> Mesh: edge "
         "flips to the metric Delaunay property or to equalise valences; boundary edges never flip.");
+
+    m.def(
+        "remesh",
+        [](const py::object& vertices, const py::object& triangles, const MetricField* metric, double targetLength,
+           int rounds) {
+            RemeshOptions o;
+            o.targetLength = targetLength;
+            o.maxIterations = rounds;
+            return editMesh(
+                vertices, triangles, [&](core::TriMesh& mesh) { return remesh(mesh, metric, o); },
+                [](const RemeshResult& r, py::dict& info) {
+                    info["iterations"] = r.iterations;
+                    std::vector<double> share;
+                    std::size_t splits = 0, collapses = 0;
+                    for (const RemeshRound& round : r.rounds) {
+                        share.push_back(round.shareNearTarget);
+                        splits += round.splits, collapses += round.collapses;
+                    }
+                    info["share_near_target"] = share;
+                    info["splits"] = splits;
+                    info["collapses"] = collapses;
+                });
+        },
+        py::arg("vertices"), py::arg("triangles"), py::arg("metric") = nullptr, py::arg("target_length") = 1.0,
+        py::arg("rounds") = 10,
+        R"doc(remesh(vertices (N, 2), triangles (M, 3), metric=None, target_length=1.0, rounds=10) -> Mesh
+
+Split edges above 4/3 L, collapse below 4/5 L (unless that makes an edge above 4/3 L), flip and
+smooth, in the metric (metric lengths integrated along the edges); boundary vertices slide along
+the boundary, corners stay. info: stop, iterations, share_near_target (per round: share of edges
+in [L/sqrt 2, L sqrt 2]), splits, collapses.)doc");
+
+    m.def(
+        "repair_angles",
+        [](const py::object& vertices, const py::object& triangles, const MetricField* metric, double minAngleDeg,
+           double maxAngleDeg) {
+            AngleBoundsOptions o;
+            o.minAngleDeg = minAngleDeg;
+            o.maxAngleDeg = maxAngleDeg;
+            return editMesh(
+                vertices, triangles, [&](core::TriMesh& mesh) { return removeBadAngles(mesh, metric, o); },
+                [](const AngleBoundsResult& r, py::dict& info) {
+                    info["iterations"] = r.iterations;
+                    info["bad_before"] = r.badBefore;
+                    info["bad_after"] = r.badAfter;
+                    info["splits"] = r.splits;
+                    info["collapses"] = r.collapses;
+                    info["flips"] = r.flips;
+                });
+        },
+        py::arg("vertices"), py::arg("triangles"), py::arg("metric") = nullptr, py::arg("min_angle_deg") = 25.0,
+        py::arg("max_angle_deg") = 120.0,
+        R"doc(repair_angles(vertices (N, 2), triangles (M, 3), metric=None, min_angle_deg=25, max_angle_deg=120) -> Mesh
+
+Removes triangles with an angle (in the metric) outside [min, max] by flips, splits at the foot
+of the altitude and collapses, with metric Delaunay flips and ODT sweeps between rounds; the
+boundary is kept. info: stop, iterations, bad_before, bad_after, splits, collapses, flips.)doc");
 #endif
 }
 
