@@ -8,6 +8,7 @@
 #include "riemesh/refine/mesh_topology.hpp"
 
 #include <cmath>
+#include <vector>
 
 namespace riemesh::refine::detail {
 
@@ -25,6 +26,23 @@ inline Tensor2 triangleMetric(const core::MetricField* m, const Point2& a, const
 /// Metric length of segment pq (integrated over `samples` pieces; Euclidean without a metric).
 inline double metricLength(const core::MetricField* m, const Point2& p, const Point2& q, int samples) {
     return m ? core::integratedLength(*m, p, q, samples) : (q - p).norm();
+}
+
+/// The point of segment pq halfway along its metric length (the metric piecewise constant over
+/// `samples` pieces, as metricLength integrates it); the Euclidean midpoint without a metric.
+inline Point2 metricMidpoint(const core::MetricField* m, const Point2& p, const Point2& q, int samples) {
+    if (!m || samples < 1) return 0.5 * (p + q);
+    const Point2 step = (q - p) / samples;
+    std::vector<double> piece(static_cast<std::size_t>(samples));
+    double total = 0;
+    for (int k = 0; k < samples; ++k) total += piece[std::size_t(k)] = m->at(p + (k + 0.5) * step).norm(step);
+    double walked = 0;
+    for (int k = 0; k < samples; ++k) {
+        const double l = piece[std::size_t(k)];
+        if (walked + l >= 0.5 * total && l > 0) return p + (k + (0.5 * total - walked) / l) * step;
+        walked += l;
+    }
+    return 0.5 * (p + q);
 }
 
 /// Strictly positive orientation, with a tolerance relative to the triangle's size.

@@ -91,7 +91,7 @@ std::size_t splitLongEdges(HalfEdgeMesh& m, const core::MetricField* metric, dou
             const int h = edgeOf(m, e.a, e.b);
             if (h < 0) continue;
             const int a = m.origin(h), b = m.target(h), g = m.twin(h);
-            const Point2 q = m.splitPoint(h, 0.5 * (m.position(a) + m.position(b)));
+            const Point2 q = m.splitPoint(h, detail::metricMidpoint(metric, m.position(a), m.position(b), samples));
             const int c = m.origin(HalfEdgeMesh::prev(h));
             bool ok = positiveTriangle(m.position(a), q, m.position(c)) && positiveTriangle(q, m.position(b), m.position(c));
             if (g >= 0) {

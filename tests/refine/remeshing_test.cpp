@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 using namespace riemesh;
@@ -34,6 +35,33 @@ TEST(Remeshing, ConstantAnisotropicMetricOfRatio10) {
     testmesh::expectConforming(start, mesh, {{0, 0}, {1, 0}, {1, 1}, {0, 1}});
     ASSERT_FALSE(r.rounds.empty());
     EXPECT_EQ(r.rounds.back().triangles, mesh.triangles.size());
+}
+
+TEST(Remeshing, InteriorSplitsAtTheMetricMidpoint) {
+    // Quad [0,10] x [0,5] cut along the diagonal (0,0)-(10,5); isotropic metric of size 1 / (1 + x),
+    // so a length element (1 + x) ds: only the diagonal (length ~67) exceeds the limit 62, and its
+    // metric midpoint lies where x + x^2 / 2 = 30, x = sqrt(61) - 1 ~ 6.81, not at x = 5.
+    core::GridGeometry g;
+    g.width = 111;
+    g.height = 56;
+    g.spacing = 0.1;
+    core::Grid2<core::Tensor2> t(g);
+    for (int r = 0; r < g.height; ++r)
+        for (int c = 0; c < g.width; ++c) {
+            const double w = 1 + g.position(r, c).x();
+            t(r, c) = core::Tensor2(w * w, 0, w * w);
+        }
+    const core::MetricField metric(std::move(t));
+    core::TriMesh mesh;
+    mesh.vertices = {{0, 0}, {10, 0}, {10, 5}, {0, 5}};
+    mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+    HalfEdgeMesh m(mesh);
+    ASSERT_EQ(splitLongEdges(m, &metric, 62, 64), 1u);
+    ASSERT_EQ(m.vertexSlots(), 5);
+    const Point2 mid = m.position(4);
+    EXPECT_NEAR(mid.x(), std::sqrt(61.0) - 1, 0.02);
+    EXPECT_NEAR(mid.y(), mid.x() / 2, 1e-9);  // on the diagonal
+    EXPECT_NEAR(core::integratedLength(metric, {0, 0}, mid, 64), core::integratedLength(metric, mid, {10, 5}, 64), 0.05);
 }
 
 TEST(Remeshing, IsotropicTargetLength) {

@@ -48,7 +48,9 @@ struct RemeshResult {
     std::vector<RemeshRound> rounds;
 };
 
-/// Splits every edge longer than `limit` (metric units), longest first; returns the count.
+/// Splits every edge longer than `limit` (metric units), longest first, at its metric midpoint
+/// (half the integrated length from each end; a boundary edge at the middle of its curve piece);
+/// returns the count.
 std::size_t splitLongEdges(HalfEdgeMesh& mesh, const core::MetricField* metric, double limit, int edgeSamples = 2);
 /// Collapses edges shorter than `low`, shortest first, unless that creates an edge longer
 /// than `high` or inverts a triangle; returns the count.
