@@ -8,6 +8,7 @@ t = pi (x + y) / 2 and h2 = 0.005 + 0.0225 (1 + sin 2 pi x), sampled on 401 x 40
 the wall time of the whole process (reading the metric included), one core.
 
     /usr/bin/python3 tools/bench/domain_table.py --build build
+    /usr/bin/python3 tools/bench/domain_table.py --write-metric out/bamg_metric.npy   # the metric only
 """
 
 import argparse
@@ -56,7 +57,12 @@ def run(riemesh, poly, metric, spacing, extra, scratch):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", default="build", help="build directory holding tools/cli/riemesh")
+    ap.add_argument("--write-metric", metavar="PATH", help="only write the metric (.npy, node spacing 0.0025)")
     args = ap.parse_args()
+    if args.write_metric:
+        write_metric(args.write_metric)
+        print(f"{args.write_metric}: 401 x 401 x 3 tensors; use --metric {args.write_metric} --spacing 0.0025")
+        return
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     riemesh = os.path.join(os.path.abspath(args.build), "tools", "cli", "riemesh")
     poly = os.path.join(root, "samples", "unit_square.poly")

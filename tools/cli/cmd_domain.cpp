@@ -278,10 +278,14 @@ void registerDomain(CLI::App& app, const Context& ctx) {
     cmd->add_option("--lloyd", a->lloyd, "geodesic Lloyd iterations after refinement")->check(CLI::Range(0, 10000));
     cmd->add_option("--canvas-spacing", a->canvasSpacing, "canvas node spacing (physical units; default automatic)");
     cmd->add_option("--max-points", a->maxPoints, "point budget; refinement stops with an error when reached");
-    cmd->add_option("--png", a->png, "picture: canvas Voronoi cells of the mesh vertices with the mesh edges");
+    cmd->add_option("--png", a->png, "picture, +y up: canvas Voronoi cells of the mesh vertices with the mesh edges");
     addOptimizeOptions(*cmd, a->steps);
     cmd->add_option("--report", a->report,
                     "JSON report (counts, angles, ratios, edge lengths, timings, memory; optimisation steps)");
+    cmd->footer("The bounds hold for every triangle not next to an input angle below 60 degrees, in the metric at\n"
+                "its centroid. Optimisation steps raise mean quality; triangles they push above the radius-edge\n"
+                "bound are then repaired (angle repair at the bound's angle) and any left are reported.\n"
+                "Anisotropic unit mesh recipe: --size 1 --remesh 1 --flips --odt 10 --angles 35,110.");
     cmd->callback([a, &ctx]() { run(*a, ctx); });
 }
 
