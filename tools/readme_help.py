@@ -26,11 +26,12 @@ def help_text(riemesh, command):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", default="build", help="build directory holding tools/cli/riemesh")
+    ap.add_argument("--riemesh", help="the riemesh binary (default BUILD/tools/cli/riemesh)")
     ap.add_argument("--check", action="store_true", help="only report whether the blocks are current")
     args = ap.parse_args()
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     readme = os.path.join(root, "README.md")
-    riemesh = os.path.join(os.path.abspath(args.build), "tools", "cli", "riemesh")
+    riemesh = args.riemesh or os.path.join(os.path.abspath(args.build), "tools", "cli", "riemesh")
     with open(readme) as f:
         text = f.read()
     heading = re.compile(r"^(## Command reference[^\n]*|### riemesh (\w+))\n\n```text\n(.*?)```", re.M | re.S)
@@ -43,7 +44,7 @@ def main():
         sys.exit("readme_help: no help blocks found in README.md")
     if args.check:
         if new != text:
-            print("README.md: --help blocks are out of date; run tools/readme_help.py")
+            print("README.md: --help blocks are out of date; run /usr/bin/python3 tools/readme_help.py --build build")
             sys.exit(1)
         print(f"README.md: {count} --help blocks are current")
         return
