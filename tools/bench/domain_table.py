@@ -43,7 +43,7 @@ def write_metric(path, n=401):
 
 def run(riemesh, poly, metric, spacing, extra, scratch):
     report = os.path.join(scratch, "report.json")
-    cmd = ["taskset", "-c", "1", riemesh, "domain", poly, "--metric", metric, "--spacing", str(spacing),
+    cmd = ["taskset", "-c", "0", riemesh, "domain", poly, "--metric", metric, "--spacing", str(spacing),
            "--size", "1", "-o", os.path.join(scratch, "mesh.msh"), "--report", report] + extra
     start = time.perf_counter()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
