@@ -82,7 +82,9 @@ cv::Mat picture(const core::MetricField& metric, const refine::FarthestPointSamp
         overlay.paths.push_back({p + core::Point2(-h, h), p + core::Point2(h, -h)});
     }
     overlay.points = s.points();
-    return imaging::renderField(field.distance, &field.labels, overlay);
+    imaging::FieldPictureOptions po;
+    po.isoLines = 0;  // the cells are small: iso-distance lines would hide them
+    return imaging::renderField(field.distance, &field.labels, overlay, po);
 }
 
 void runSample(const SampleArgs& a, const Context& ctx) {
