@@ -45,8 +45,33 @@ RefinementStop runRefiner(DelaunayRefiner& r, const DomainMeshOptions& o, const 
         if (o.progress) o.progress(stage, r.stats().rounds, r.points().size());
     if (r.stopReason() == RefinementStop::PointBudget)
         throw InputError(stage + " reached the point budget of " + std::to_string(o.maxPoints) +
-                         " points before the bounds held; relax --size / --min-angle or raise the budget");
+                         " points before the bounds held (with a varying metric the budget is at most 20 times "
+                         "the ideal count of the size: a metric that turns faster than the size resolves); "
+                         "relax --size / --min-angle, refine the canvas or raise the budget");
     return r.stopReason();
+}
+
+/// Throws unless the triangles tile the domain (their area equals the domain's to 1e-9): a
+/// metric that turns faster than the canvas and the size resolve can make samples coincide,
+/// and the triangulation of such a sample no longer covers the domain.
+void requireCoverage(const core::Domain& domain, const core::TriMesh& mesh) {
+    double area = 0;
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) area += 0.5 * mesh.doubleArea(t);
+    const double want = domain.area();
+    if (!(std::abs(area - want) <= 1e-9 * want))
+        throw InputError("the mesh does not cover the domain (area " + std::to_string(area) + " of " +
+                         std::to_string(want) + "): the metric varies faster than the canvas and the size " +
+                         "resolve; use a finer --canvas-spacing or a smaller --size");
+}
+
+/// With a varying metric and a size, the point budget of a refinement: at most 20 times the
+/// ideal count T* (a metric that turns faster than the size resolves otherwise refines on
+/// without end), and never above the user's budget.
+DomainMeshOptions withRunawayBudget(DomainMeshOptions o, double idealTriangles, bool constantMetric) {
+    if (constantMetric || !(idealTriangles > 0)) return o;
+    const double cap = std::max(2000.0, 20 * idealTriangles);
+    if (cap < double(o.maxPoints)) o.maxPoints = std::size_t(cap);
+    return o;
 }
 
 /// Riemannian area of the domain on the canvas: sum over inside nodes of sqrt(det M) h^2.
@@ -63,7 +88,7 @@ double metricArea(const DomainCanvas& cv) {
 DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField* metric,
                             const DomainMeshOptions& options) {
     const auto t0 = Clock::now();
-    const RefinementOptions ro = refinementOptions(options);
+    RefinementOptions ro = refinementOptions(options);
     if (options.lloydIterations < 0) throw InputError("Lloyd iterations must be >= 0");
     DomainMeshResult res;
     res.maxRadiusEdge = ro.maxRadiusEdge;
@@ -79,14 +104,16 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
     res.seconds.canvas = since(t);
 
     t = Clock::now();
-    RefinementOptions ro2 = ro;
     if (options.targetEdge > 0)
         res.idealTriangles = metricArea(canvas) / (std::sqrt(3.0) / 4 * options.targetEdge * options.targetEdge);
+    const DomainMeshOptions budgeted = withRunawayBudget(options, res.idealTriangles, canvas.constantMetric);
+    ro.maxPoints = budgeted.maxPoints;
+    RefinementOptions ro2 = ro;
     if (options.targetEdge > 0 && options.calibrateSize && options.lloydIterations > 0) {
         RefinementOptions seed = ro;
         seed.tensor = TriangleTensor::CornerMean;
         DelaunayRefiner first(domain, canvas, seed);
-        runRefiner(first, options, "refinement (size calibration)");
+        runRefiner(first, budgeted, "refinement (size calibration)");
         const double f = std::clamp(options.sizeFactor * std::sqrt(double(first.mesh().triangles.size()) /
                                                                    std::max(res.idealTriangles, 1.0)),
                                     1.1, 2.0);
@@ -97,7 +124,7 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
     // metric turns, a better start (the refinement after Lloyd measures at the centroid).
     if (options.lloydIterations > 0) ro2.tensor = TriangleTensor::CornerMean;
     DelaunayRefiner refiner(domain, canvas, ro2);
-    res.stop = runRefiner(refiner, options, "refinement");
+    res.stop = runRefiner(refiner, budgeted, "refinement");
     res.refinement = refiner.stats();
     res.canvasBytes = refiner.memoryBytes() + canvas.geometry().size() * (sizeof(core::Tensor2) + 2);
     res.seconds.refine = since(t);
@@ -124,12 +151,13 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
         ro2.tensor = ro.tensor;
         second = std::make_unique<DelaunayRefiner>(domain, canvas, ro2, res.lloyd.points);
         again = second.get();
-        res.stop = runRefiner(*again, options, "refinement after Lloyd");
+        res.stop = runRefiner(*again, budgeted, "refinement after Lloyd");
         res.rerefinement = again->stats();
         res.seconds.rerefine = since(t);
         last = again;
     }
     res.mesh = compactMesh(last->mesh());
+    requireCoverage(domain, res.mesh);
     res.nearSmallAngle.resize(res.mesh.triangles.size());
     for (std::size_t k = 0; k < res.mesh.triangles.size(); ++k) res.nearSmallAngle[k] = last->nearSmallAngle(res.mesh, k);
     res.seconds.total = since(t0);

@@ -129,6 +129,22 @@ TEST(CliDomain, WithoutASizeNoEdgeLengthShareIsClaimed) {
     EXPECT_TRUE(rep["euclidean"]["shareEdgesNearTarget"].is_null());
 }
 
+TEST(CliDomain, MetricTurningFasterThanTheSizeIsRefusedNotMeshedBadly) {
+    // rotating:201x201:8 over the unit square turns the metric by 180 degrees across one
+    // domain width, and --size 0.5 asks for edges of half that width: no unit mesh exists.
+    const std::string dir = scratchDir("domain_runaway");
+    const std::string base = "domain " + sample("unit_square.poly") +
+                             " --metric rotating:201x201:8 --spacing 0.005 --size 0.5 -o " + dir + "/m.msh";
+    for (const std::string extra : {"", " --lloyd 1"}) {
+        const auto r = runCli(base + extra);
+        EXPECT_EQ(r.status, 1) << extra << ": " << r.out;
+        EXPECT_TRUE(r.err.find("point budget") != std::string::npos ||
+                    r.err.find("does not cover the domain") != std::string::npos)
+            << extra << ": " << r.err;
+        EXPECT_FALSE(std::filesystem::exists(dir + "/m.msh")) << extra;
+    }
+}
+
 TEST(CliDomain, BadInputLeavesNoOutput) {
     const std::string dir = scratchDir("domain_bad");
     const std::string out = dir + "/m.vtk";
