@@ -169,6 +169,11 @@ TEST(CliDomain, BadInputLeavesNoOutput) {
         EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
         EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
     }
+    // A report that cannot be written: none of the mesh's files stay (.node/.ele/.edge set).
+    const auto w = runCli("domain " + key + " --size 1 -o " + dir + "/k.node --report " + dir + "/no/such/dir/r.json");
+    EXPECT_EQ(w.status, 1) << w.err;
+    for (const char* ext : {".node", ".ele", ".edge"})
+        EXPECT_FALSE(std::filesystem::exists(dir + "/k" + ext)) << ext;
     const auto r = runCli("domain " + std::string(RIEMESH_TEST_DATA) + "/malformed/crossing.poly -o " + out);
     EXPECT_EQ(r.status, 1);
     EXPECT_NE(r.err.find("crosses"), std::string::npos) << r.err;

@@ -20,7 +20,16 @@ OutputSet::~OutputSet() {
 void OutputSet::write(const std::string& path, const std::function<void()>& write) {
     if (path.empty()) return;
     write();
-    written_.push_back(path);
+    const std::filesystem::path p(path);
+    if (p.extension() != ".node" && p.extension() != ".ele") {
+        written_.push_back(path);
+        return;
+    }
+    // A Triangle mesh is the set NAME.node, NAME.ele and (when written) NAME.edge.
+    for (const char* ext : {".node", ".ele", ".edge"}) {
+        const std::filesystem::path part = std::filesystem::path(p).replace_extension(ext);
+        if (std::filesystem::exists(part)) written_.push_back(part.string());
+    }
 }
 
 }  // namespace riemesh::cli

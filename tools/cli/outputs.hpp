@@ -22,7 +22,8 @@ public:
     OutputSet(const OutputSet&) = delete;
     OutputSet& operator=(const OutputSet&) = delete;
     ~OutputSet();
-    /// Runs `write`, which must write `path`; an empty path skips it.
+    /// Runs `write`, which must write `path`; an empty path skips it. A `.node` or `.ele` path
+    /// stands for the Triangle set NAME.node / NAME.ele / NAME.edge, all removed on failure.
     void write(const std::string& path, const std::function<void()>& write);
     /// Keeps the files.
     void commit() { committed_ = true; }
