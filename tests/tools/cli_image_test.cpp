@@ -70,9 +70,10 @@ TEST(CliImage, DefaultsWriteSvgRenderingAndReportNextToTheInput) {
 }
 
 TEST(CliImage, OptimisationStepsKeepTheRectangleAndReportPsnr) {
+    // --corner-angle 170 would make no boundary vertex a corner: the rectangle's corners stay anyway.
     const std::string d = scratchDir("cli_image_optimize");
     writePgm(d + "/edge.pgm", 64, 48);
-    const auto r = runCli("image edge.pgm -n 200 -q --flips --odt 3 --mesh m.msh", d);
+    const auto r = runCli("image edge.pgm -n 200 -q --flips --odt 3 --corner-angle 170 --mesh m.msh", d);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("odt smoothing: "), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("(vertex values fitted again)"), std::string::npos) << r.out;

@@ -125,6 +125,19 @@ void writeAll(const ImageCmdArgs& a, const imaging::ImageApproximationResult& r,
     out.commit();
 }
 
+/// The vertices at the four corners of the mesh's bounding rectangle (the image rectangle).
+std::vector<int> rectangleCorners(const core::TriMesh& mesh) {
+    if (mesh.vertices.empty()) return {};
+    core::Point2 lo = mesh.vertices.front(), hi = lo;
+    for (const core::Point2& p : mesh.vertices) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    std::vector<int> out;
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) {
+        const core::Point2& p = mesh.vertices[v];
+        if ((p.x() == lo.x() || p.x() == hi.x()) && (p.y() == lo.y() || p.y() == hi.y())) out.push_back(int(v));
+    }
+    return out;
+}
+
 /// The optimisation steps on the triangulation in the image's metric, then the fit again;
 /// returns {"psnrBeforeDb", "psnrAfterDb", "steps", "before", "after"} for the report.
 nlohmann::json optimizeApproximation(const ImageCmdArgs& a, const imaging::ImageValues& values, imaging::FitMethod fit,
@@ -132,6 +145,7 @@ nlohmann::json optimizeApproximation(const ImageCmdArgs& a, const imaging::Image
     const double psnrBefore = r.psnr;
     OptimizeSetting setting;
     setting.metric = &r.metric;
+    setting.fixedVertices = rectangleCorners(r.mesh);  // whatever --corner-angle says
     std::printf("optimising the triangulation of %s in its metric:\n", a.input.c_str());
     nlohmann::json j = optimizeMesh(a.steps, r.mesh, setting, ctx).json();
     {
