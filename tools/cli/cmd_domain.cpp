@@ -125,32 +125,43 @@ void writePicture(const std::string& path, const core::Domain& d, const core::Me
     imaging::writeImage(path, imaging::renderField(f.distance, &f.labels, overlay, po));
 }
 
-/// The vertices the optimisation keeps: the domain's input vertices (found by their exact positions,
-/// which the mesher keeps) and those of the triangles next to small input angles (the protection
-/// the mesher's Lloyd keeps too).
-std::vector<int> fixedVertices(const core::Domain& d, const refine::DomainMeshResult& r) {
-    const core::TriMesh& mesh = r.mesh;
-    std::map<std::pair<double, double>, int> index;
-    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) index.emplace(std::pair(mesh.vertices[v].x(), mesh.vertices[v].y()), int(v));
-    std::vector<int> out;
-    for (const core::Point2& p : d.vertices()) {
-        const auto it = index.find({p.x(), p.y()});
-        if (it == index.end()) throw std::runtime_error("internal error: an input vertex is not a mesh vertex");
-        out.push_back(it->second);
-    }
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-        if (r.nearSmallAngle[t]) out.insert(out.end(), mesh.triangles[t].begin(), mesh.triangles[t].end());
-    return out;
-}
-
 using PointSet = std::set<std::pair<double, double>>;
 
-/// Positions of the vertices of the triangles next to small input angles (they never move).
-PointSet smallAngleVertices(const refine::DomainMeshResult& r) {
+std::pair<double, double> key(const core::Point2& p) { return {p.x(), p.y()}; }
+
+/// Positions of the boundary vertices of the triangles next to small input angles: with the
+/// input vertices, the vertices the optimisation keeps fixed (the protection the mesher's Lloyd
+/// keeps too). The interior vertices of those triangles may move.
+PointSet smallAnglePositions(const refine::DomainMeshResult& r) {
+    std::set<int> onBoundary;
+    for (const core::ConstrainedEdge& e : r.mesh.edges) onBoundary.insert(e.a), onBoundary.insert(e.b);
     PointSet out;
     for (std::size_t t = 0; t < r.mesh.triangles.size(); ++t)
         if (r.nearSmallAngle[t])
-            for (int v : r.mesh.triangles[t]) out.emplace(r.mesh.vertices[std::size_t(v)].x(), r.mesh.vertices[std::size_t(v)].y());
+            for (int v : r.mesh.triangles[t])
+                if (onBoundary.count(v)) out.insert(key(r.mesh.vertices[std::size_t(v)]));
+    return out;
+}
+
+/// Indices of the vertices of `mesh` at the given positions (found by exact position: fixed
+/// vertices never move); throws when one is missing.
+std::vector<int> indicesAt(const core::TriMesh& mesh, const PointSet& positions) {
+    std::map<std::pair<double, double>, int> index;
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) index.emplace(key(mesh.vertices[v]), int(v));
+    std::vector<int> out;
+    for (const auto& p : positions) {
+        const auto it = index.find(p);
+        if (it == index.end()) throw std::runtime_error("internal error: a fixed vertex is not a mesh vertex");
+        out.push_back(it->second);
+    }
+    return out;
+}
+
+/// Per triangle: touches one of the `exempt` positions.
+std::vector<char> touching(const core::TriMesh& mesh, const PointSet& exempt) {
+    std::vector<char> out(mesh.triangles.size(), 0);
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+        for (int v : mesh.triangles[t]) out[t] |= char(exempt.count(key(mesh.vertices[std::size_t(v)])) > 0);
     return out;
 }
 
@@ -158,14 +169,10 @@ PointSet smallAngleVertices(const refine::DomainMeshResult& r) {
 std::size_t boundViolations(const core::TriMesh& mesh, const core::MetricField* metric, double maxRadiusEdge,
                             const PointSet& exempt) {
     const core::QualityReport q = core::measureQuality(mesh, metric);
+    const std::vector<char> near = touching(mesh, exempt);
     std::size_t n = 0;
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-        if (!(q.triangles[t].radiusEdge > maxRadiusEdge * (1 + 1e-9))) continue;
-        const auto& T = mesh.triangles[t];
-        n += std::none_of(T.begin(), T.end(), [&](int v) {
-            return exempt.count({mesh.vertices[std::size_t(v)].x(), mesh.vertices[std::size_t(v)].y()}) > 0;
-        });
-    }
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+        n += !near[t] && q.triangles[t].radiusEdge > maxRadiusEdge * (1 + 1e-9);
     return n;
 }
 
@@ -179,8 +186,10 @@ nlohmann::json optimizeDomainMesh(const DomainArgs& a, const core::Domain& d, co
     setting.metric = metric;
     setting.quality = qo;
     setting.printLengths = a.size.has_value();
-    setting.fixedVertices = fixedVertices(d, r);
-    const PointSet exempt = smallAngleVertices(r);
+    const PointSet exempt = smallAnglePositions(r);
+    PointSet fixed = exempt;
+    for (const core::Point2& p : d.vertices()) fixed.insert(key(p));
+    setting.fixedVertices = indicesAt(r.mesh, fixed);
     std::printf("optimising the mesh of %s:\n", a.input.c_str());
     nlohmann::json j = optimizeMesh(a.steps, r.mesh, setting, ctx).json();
     const std::size_t over = boundViolations(r.mesh, metric, r.maxRadiusEdge, exempt);
@@ -192,12 +201,14 @@ nlohmann::json optimizeDomainMesh(const DomainArgs& a, const core::Domain& d, co
         repair.angles = std::to_string(std::min(minAngle, 59.0)) + ",180";
         std::printf("  %zu triangles above the radius-edge bound %.4g (min angle %.2f deg): repairing\n", over,
                     r.maxRadiusEdge, minAngle);
+        setting.fixedVertices = indicesAt(r.mesh, fixed);  // the steps renumbered the vertices
         j["repair"] = optimizeMesh(repair, r.mesh, setting, ctx).json();
     }
     bound["trianglesAboveAtEnd"] = over > 0 ? boundViolations(r.mesh, metric, r.maxRadiusEdge, exempt) : 0;
     if (bound["trianglesAboveAtEnd"] != 0)
         std::printf("  warning: %zu triangles stay above the bound\n", bound["trianglesAboveAtEnd"].get<std::size_t>());
     j["bound"] = bound;
+    r.nearSmallAngle = touching(r.mesh, exempt);  // the report's count describes the optimised mesh
     return j;
 }
 
@@ -283,8 +294,9 @@ void registerDomain(CLI::App& app, const Context& ctx) {
     cmd->add_option("--report", a->report,
                     "JSON report (counts, angles, ratios, edge lengths, timings, memory; optimisation steps)");
     cmd->footer("The bounds hold for every triangle not next to an input angle below 60 degrees, in the metric at\n"
-                "its centroid. Optimisation steps raise mean quality; triangles they push above the radius-edge\n"
-                "bound are then repaired (angle repair at the bound's angle) and any left are reported.\n"
+                "its centroid as the canvas samples it (within about 1% in the input metric). Optimisation steps\n"
+                "raise mean quality; triangles they push above the radius-edge bound are then repaired (angle\n"
+                "repair at the bound's angle) and any left are reported (report: optimize.bound).\n"
                 "Anisotropic unit mesh recipe: --size 1 --remesh 1 --flips --odt 10 --angles 35,110.");
     cmd->callback([a, &ctx]() { run(*a, ctx); });
 }
