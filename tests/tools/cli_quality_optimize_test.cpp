@@ -154,6 +154,14 @@ TEST(CliQuality, UnreadableFileIsAnInputError) {
     EXPECT_FALSE(fs::exists(dir + "/q.json"));
 }
 
+TEST(CliQuality, AFailedPictureLeavesNoReport) {
+    const std::string dir = riemesh::test::scratchDir("quality-outputs");
+    const auto r = riemesh::test::runCli("quality " + kMalformed + "mixed.msh --report " + dir + "/r.json --png " + dir +
+                                         "/no/such/dir/h.png");
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/r.json"));
+}
+
 TEST(CliOptimize, OdtImprovesTheMeshAndWritesIt) {
     const std::string dir = riemesh::test::scratchDir("optimize");
     const std::string mesh = writeGrid(dir, "grid", 10);

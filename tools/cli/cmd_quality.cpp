@@ -12,6 +12,7 @@
 
 #include "command.hpp"
 #include "metric_spec.hpp"
+#include "outputs.hpp"
 #include "quality_json.hpp"
 
 #include "riemesh/core/atomic_file.hpp"
@@ -131,14 +132,16 @@ void registerQuality(CLI::App& app, const Context& ctx) {
         }
         const std::string metricName = a->metric.spec.empty() ? "euclidean" : a->metric.spec;
         printReport(a->input, q, check, metricName, a->quality.targetLength);
-        if (!a->report.empty()) {
+        OutputSet outputs;  // report and picture, all or nothing
+        outputs.write(a->report, [&] {
             Stage s(ctx, "write " + a->report);
             writeReport(*a, q, check, metricName);
-        }
-        if (!a->png.empty()) {
+        });
+        outputs.write(a->png, [&] {
             Stage s(ctx, "draw " + a->png);
             drawHistograms(*a, q, metricName);
-        }
+        });
+        outputs.commit();
         if (!check.ok()) throw ExitStatus(kInvalidMesh, a->input + ": invalid mesh (problems listed above)");
     });
 }
