@@ -92,16 +92,22 @@ core::MetricField issueMetric(int n) {
     return core::MetricField(std::move(t));
 }
 
-void BM_AnisotropicSquare(benchmark::State& state) {
-    core::PolyData pd;
-    pd.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-    pd.segments = {{0, 1, 1}, {1, 2, 1}, {2, 3, 1}, {3, 0, 1}};
-    const core::Domain dom(pd);
-    const core::MetricField metric = issueMetric(401);
+core::Domain unitSquare() { return core::readPoly(std::string(RIEMESH_SOURCE_DIR) + "/samples/unit_square.poly"); }
+
+/// Unit mesh of the benchmark metric with `lloyd` Lloyd iterations, canvas of 2 nodes per
+/// smallest target edge (default 3).
+refine::DomainMeshOptions squareOptions(int lloyd) {
     refine::DomainMeshOptions o;
     o.targetEdge = 1;
-    o.lloydIterations = int(state.range(0));
-    o.canvas.nodesPerEdge = 2;  // canvas: 2 nodes per smallest target edge (default 3)
+    o.lloydIterations = lloyd;
+    o.canvas.nodesPerEdge = 2;
+    return o;
+}
+
+void BM_AnisotropicSquare(benchmark::State& state) {
+    const core::Domain dom = unitSquare();
+    const core::MetricField metric = issueMetric(401);
+    const refine::DomainMeshOptions o = squareOptions(int(state.range(0)));
     refine::DomainMeshResult r;
     for (auto _ : state) {
         r = refine::meshDomain(dom, &metric, o);
@@ -151,15 +157,9 @@ void optimiseRecipe(refine::HalfEdgeMesh& he, const core::MetricField& metric, i
 /// The whole pipeline, timed: meshDomain with `lloyd` Lloyd iterations, then a recipe:
 /// 0 = --flips --odt 5; 1 = --remesh 1 --flips --odt 10 --angles 35,110.
 void BM_AnisotropicSquareOptimized(benchmark::State& state) {
-    core::PolyData pd;
-    pd.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-    pd.segments = {{0, 1, 1}, {1, 2, 1}, {2, 3, 1}, {3, 0, 1}};
-    const core::Domain dom(pd);
+    const core::Domain dom = unitSquare();
     const core::MetricField metric = issueMetric(401);
-    refine::DomainMeshOptions o;
-    o.targetEdge = 1;
-    o.lloydIterations = int(state.range(0));
-    o.canvas.nodesPerEdge = 2;
+    const refine::DomainMeshOptions o = squareOptions(int(state.range(0)));
     core::TriMesh meshed, mesh;
     for (auto _ : state) {
         meshed = refine::meshDomain(dom, &metric, o).mesh;

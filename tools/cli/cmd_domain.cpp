@@ -165,10 +165,10 @@ std::vector<char> touching(const core::TriMesh& mesh, const PointSet& exempt) {
     return out;
 }
 
-/// Triangles above the refinement's radius-edge bound in the metric, not touching a vertex of `exempt`.
-std::size_t boundViolations(const core::TriMesh& mesh, const core::MetricField* metric, double maxRadiusEdge,
+/// Triangles of `mesh` above the refinement's radius-edge bound in the metric (`q`, its quality
+/// report), not touching a vertex of `exempt`.
+std::size_t boundViolations(const core::TriMesh& mesh, const core::QualityReport& q, double maxRadiusEdge,
                             const PointSet& exempt) {
-    const core::QualityReport q = core::measureQuality(mesh, metric);
     const std::vector<char> near = touching(mesh, exempt);
     std::size_t n = 0;
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
@@ -191,8 +191,9 @@ nlohmann::json optimizeDomainMesh(const DomainArgs& a, const core::Domain& d, co
     for (const core::Point2& p : d.vertices()) fixed.insert(key(p));
     setting.fixedVertices = indicesAt(r.mesh, fixed);
     std::printf("optimising the mesh of %s:\n", a.input.c_str());
-    nlohmann::json j = optimizeMesh(a.steps, r.mesh, setting, ctx).json();
-    const std::size_t over = boundViolations(r.mesh, metric, r.maxRadiusEdge, exempt);
+    const OptimizeOutcome steps = optimizeMesh(a.steps, r.mesh, setting, ctx);
+    nlohmann::json j = steps.json();
+    const std::size_t over = boundViolations(r.mesh, steps.after, r.maxRadiusEdge, exempt);
     nlohmann::json bound{{"maxRadiusEdge", r.maxRadiusEdge}, {"trianglesAboveAfterSteps", over}};
     if (over > 0) {
         OptimizeSteps repair;
@@ -202,9 +203,12 @@ nlohmann::json optimizeDomainMesh(const DomainArgs& a, const core::Domain& d, co
         std::printf("  %zu triangles above the radius-edge bound %.4g (min angle %.2f deg): repairing\n", over,
                     r.maxRadiusEdge, minAngle);
         setting.fixedVertices = indicesAt(r.mesh, fixed);  // the steps renumbered the vertices
-        j["repair"] = optimizeMesh(repair, r.mesh, setting, ctx).json();
+        const OptimizeOutcome repaired = optimizeMesh(repair, r.mesh, setting, ctx);
+        j["repair"] = repaired.json();
+        bound["trianglesAboveAtEnd"] = boundViolations(r.mesh, repaired.after, r.maxRadiusEdge, exempt);
+    } else {
+        bound["trianglesAboveAtEnd"] = 0;
     }
-    bound["trianglesAboveAtEnd"] = over > 0 ? boundViolations(r.mesh, metric, r.maxRadiusEdge, exempt) : 0;
     if (bound["trianglesAboveAtEnd"] != 0)
         std::printf("  warning: %zu triangles stay above the bound\n", bound["trianglesAboveAtEnd"].get<std::size_t>());
     j["bound"] = bound;
