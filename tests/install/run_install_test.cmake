@@ -16,7 +16,7 @@ set(prefix ${SCRATCH}/prefix)
 run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
 
 foreach(f include/riemesh/core/domain.hpp include/riemesh/imaging/image_io.hpp bin/riemesh
-          ${LIBDIR}/riemesh_codecs.so ${LIBDIR}/cmake/riemesh/riemeshConfig.cmake
+          ${LIBDIR}/riemesh_codecs.so ${LIBDIR}/riemesh_cli_imaging.so ${LIBDIR}/cmake/riemesh/riemeshConfig.cmake
           ${LIBDIR}/cmake/riemesh/riemeshConfigVersion.cmake ${LIBDIR}/cmake/riemesh/riemeshTargets.cmake)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "not installed: ${prefix}/${f}")

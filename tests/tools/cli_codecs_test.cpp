@@ -1,5 +1,5 @@
-// The image codecs plugin: loaded only by commands that read or write an image, and a clear
-// error when it cannot be loaded.
+// OpenCV, the imaging commands module and the image codecs plugin: loaded only by commands that
+// need them, and a clear error when they cannot be loaded.
 #include "run_cli.hpp"
 
 #include <gtest/gtest.h>
@@ -32,18 +32,20 @@ std::string loadedObjects(const std::string& args, const std::string& cwd) {
 
 }  // namespace
 
-TEST(CliCodecs, CommandsWithoutImagesDoNotLoadCodecs) {
+TEST(CliCodecs, CommandsWithoutImagesDoNotLoadOpenCv) {
     const std::string d = scratchDir("cli_codecs");
     for (const char* args : {"--version", "check " RIEMESH_SOURCE_DIR "/samples/key.poly",
                              "domain " RIEMESH_SOURCE_DIR "/samples/sharp_wedge.poly --min-angle 28 -o w.msh"}) {
         const std::string log = loadedObjects(args, d);
-        EXPECT_NE(log.find("libopencv_core"), std::string::npos) << args << ": the loader log shows no libraries";
-        EXPECT_EQ(log.find("imgcodecs"), std::string::npos) << args << " loaded the image codecs";
+        EXPECT_NE(log.find("libriemesh_core"), std::string::npos) << args << ": the loader log shows no libraries";
+        EXPECT_EQ(log.find("libopencv"), std::string::npos) << args << " loaded OpenCV";
+        EXPECT_EQ(log.find("riemesh_cli_imaging"), std::string::npos) << args << " loaded the imaging commands";
         EXPECT_EQ(log.find("riemesh_codecs"), std::string::npos) << args << " loaded the codecs plugin";
     }
     // A command that writes a picture does load them.
     const std::string log =
         loadedObjects("domain " RIEMESH_SOURCE_DIR "/samples/sharp_wedge.poly --min-angle 28 -o w.msh --png w.png", d);
+    EXPECT_NE(log.find("riemesh_cli_imaging.so"), std::string::npos);
     EXPECT_NE(log.find("riemesh_codecs.so"), std::string::npos);
     EXPECT_NE(log.find("libopencv_imgcodecs"), std::string::npos);
     EXPECT_TRUE(fs::exists(fs::path(d) / "w.png"));
@@ -63,5 +65,23 @@ TEST(CliCodecs, MissingPluginIsAClearError) {
         runCli("check " RIEMESH_SOURCE_DIR "/samples/key.poly", d, "RIEMESH_CODECS=" + d + "/nowhere/riemesh_codecs.so")
             .status,
         0);
+    fs::remove_all(d);
+}
+
+TEST(CliCodecs, MissingImagingModuleIsAClearError) {
+    const std::string d = scratchDir("cli_imaging_missing");
+    const std::string env = "RIEMESH_CLI_IMAGING=" + d + "/nowhere/riemesh_cli_imaging.so";
+    const auto r = runCli("image " RIEMESH_SOURCE_DIR "/samples/camera.png -o a.svg", d, env);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find(d + "/nowhere/riemesh_cli_imaging.so"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("RIEMESH_CLI_IMAGING"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(fs::path(d) / "a.svg"));
+    // A picture of a non-image command fails the same way, and writes none of its outputs.
+    const auto p = runCli("domain " RIEMESH_SOURCE_DIR "/samples/key.poly -o k.ele --png k.png", d, env);
+    EXPECT_EQ(p.status, 1) << p.err;
+    EXPECT_NE(p.err.find("RIEMESH_CLI_IMAGING"), std::string::npos) << p.err;
+    EXPECT_FALSE(fs::exists(fs::path(d) / "k.ele"));
+    // The executable's own commands do not need it.
+    EXPECT_EQ(runCli("domain " RIEMESH_SOURCE_DIR "/samples/key.poly -o k.ele", d, env).status, 0);
     fs::remove_all(d);
 }

@@ -7,6 +7,7 @@
 /// and the geodesic paths from the --path points back to their sources.
 
 #include "command.hpp"
+#include "imaging_plugin.hpp"
 #include "outputs.hpp"
 #include "metric_spec.hpp"
 
@@ -15,8 +16,6 @@
 #include "riemesh/core/npy.hpp"
 #include "riemesh/fastmarch/fast_marching.hpp"
 #include "riemesh/fastmarch/geodesic_path.hpp"
-#include "riemesh/imaging/field_picture.hpp"
-#include "riemesh/imaging/image_io.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -65,11 +64,11 @@ const char* pathStopName(fastmarch::PathStop r) {
 }
 
 // Writes every requested output, all or nothing.
-void writeOutputs(const DistanceArgs& a, const fastmarch::FastMarchResult& r, const cv::Mat& picture) {
+void writeOutputs(const DistanceArgs& a, const fastmarch::FastMarchResult& r, const PictureWriter& picture) {
     OutputSet out;
     out.write(a.output, [&] { core::writeNpy(a.output, r.distance); });
     out.write(a.labels, [&] { core::writeNpy(a.labels, r.labels); });
-    out.write(a.png, [&] { imaging::writeImage(a.png, picture); });
+    out.write(a.png, [&] { picture(a.png); });
     out.commit();
 }
 
@@ -116,10 +115,10 @@ void runDistance(const DistanceArgs& a, const Context& ctx) {
             if (paths.back().points.size() > 1) overlay.paths.push_back(paths.back().points);
         }
     }
-    cv::Mat picture;
+    PictureWriter picture;
     if (!a.png.empty()) {
         Stage s(ctx, "picture");
-        picture = imaging::renderField(r.distance, &r.labels, overlay);
+        picture = fieldPicture(r.distance, &r.labels, overlay);
     }
     {
         Stage s(ctx, "write");

@@ -9,6 +9,7 @@
 /// their segment). This file parses, fills DomainMeshOptions, prints and writes.
 
 #include "command.hpp"
+#include "imaging_plugin.hpp"
 #include "metric_spec.hpp"
 #include "optimize_steps.hpp"
 #include "outputs.hpp"
@@ -20,8 +21,6 @@
 #include "riemesh/core/mesh_io.hpp"
 #include "riemesh/core/mesh_quality.hpp"
 #include "riemesh/fastmarch/fast_marching.hpp"
-#include "riemesh/imaging/field_picture.hpp"
-#include "riemesh/imaging/image_io.hpp"
 #include "riemesh/refine/conforming_triangulation.hpp"
 #include "riemesh/refine/domain_mesher.hpp"
 
@@ -173,7 +172,7 @@ void writePicture(const std::string& path, const core::Domain& d, const core::Me
     imaging::FieldPictureOptions po;
     po.isoLines = 0;
     po.yUp = true;  // a domain's +y points up, as in the SVG output
-    imaging::writeImage(path, imaging::renderField(f.distance, &f.labels, overlay, po));
+    fieldPicture(f.distance, &f.labels, overlay, po)(path);
 }
 
 /// Prints what the optimisation steps and the bound's repair did; returns the report's

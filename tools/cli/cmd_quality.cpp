@@ -11,14 +11,13 @@
 /// file cannot be read (bad syntax), 2 for a usage error.
 
 #include "command.hpp"
+#include "imaging_plugin.hpp"
 #include "metric_spec.hpp"
 #include "outputs.hpp"
 #include "quality_json.hpp"
 
 #include "riemesh/core/atomic_file.hpp"
 #include "riemesh/core/mesh_io.hpp"
-#include "riemesh/imaging/image_io.hpp"
-#include "riemesh/imaging/quality_picture.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -89,7 +88,7 @@ void drawHistograms(const QualityArgs& a, const core::QualityReport& q, const st
     imaging::QualityPictureOptions po;
     po.targetLength = a.quality.targetLength;
     po.title = a.input + " (metric " + metricName + ")";
-    imaging::writeImage(a.png, imaging::renderQualityHistograms(q, po));
+    qualityPicture(q, po)(a.png);
     std::printf("  histograms:        %s\n", a.png.c_str());
 }
 

@@ -7,6 +7,7 @@
 /// Voronoi cells, the samples, the geodesic Delaunay edges and the triple points.
 
 #include "command.hpp"
+#include "imaging_plugin.hpp"
 #include "outputs.hpp"
 #include "metric_spec.hpp"
 
@@ -15,8 +16,6 @@
 #include "riemesh/core/error.hpp"
 #include "riemesh/core/mesh_io.hpp"
 #include "riemesh/fastmarch/voronoi.hpp"
-#include "riemesh/imaging/field_picture.hpp"
-#include "riemesh/imaging/image_io.hpp"
 #include "riemesh/refine/farthest_point_sampling.hpp"
 #include "riemesh/refine/triangulation.hpp"
 
@@ -69,8 +68,8 @@ void writePoints(const std::string& path, const std::vector<core::Point2>& pts, 
 
 // The picture: distance map and cells, geodesic Delaunay edges (red), samples (markers) and
 // triple points (small crosses).
-cv::Mat picture(const core::MetricField& metric, const refine::FarthestPointSampler& s,
-                const refine::TriangulationResult& t) {
+PictureWriter picture(const core::MetricField& metric, const refine::FarthestPointSampler& s,
+                      const refine::TriangulationResult& t) {
     const fastmarch::FastMarchResult field = s.marcher().result();
     imaging::FieldOverlay overlay;
     for (const fastmarch::GeodesicDelaunayEdge& e : fastmarch::geodesicDelaunayEdges(metric, field, t.voronoi))
@@ -84,7 +83,7 @@ cv::Mat picture(const core::MetricField& metric, const refine::FarthestPointSamp
     overlay.points = s.points();
     imaging::FieldPictureOptions po;
     po.isoLines = 0;  // the cells are small: iso-distance lines would hide them
-    return imaging::renderField(field.distance, &field.labels, overlay, po);
+    return fieldPicture(field.distance, &field.labels, overlay, po);
 }
 
 void runSample(const SampleArgs& a, const Context& ctx) {
@@ -128,7 +127,7 @@ void runSample(const SampleArgs& a, const Context& ctx) {
         Stage st(ctx, "triangulation");
         t = refine::triangulateSample(sampler, to);
     }
-    cv::Mat pic;
+    PictureWriter pic;
     if (!a.png.empty()) {
         Stage st(ctx, "picture");
         pic = picture(metric, sampler, t);
@@ -138,7 +137,7 @@ void runSample(const SampleArgs& a, const Context& ctx) {
         OutputSet out;
         out.write(a.output, [&] { writePoints(a.output, sampler.points(), sampler.eps()); });
         out.write(a.mesh, [&] { core::writeMesh(a.mesh, t.mesh); });
-        out.write(a.png, [&] { imaging::writeImage(a.png, pic); });
+        out.write(a.png, [&] { pic(a.png); });
         out.commit();
     }
     std::printf(

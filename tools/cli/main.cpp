@@ -4,6 +4,7 @@
 /// 2 usage error (unknown command or option, with the closest valid one suggested).
 
 #include "command.hpp"
+#include "imaging_plugin.hpp"
 #include "suggest.hpp"
 
 #include "riemesh/core/error.hpp"
@@ -59,6 +60,25 @@ std::string explainExtras(const CLI::App& app, int argc, char** argv) {
     return "";
 }
 
+/// The commands of the executable itself; any other command (and the full command list) needs
+/// the imaging module.
+bool isCoreCommand(const std::string& name) {
+    static const char* const kCore[] = {"check", "convert", "distance", "domain", "optimize", "quality", "sample"};
+    return std::find(std::begin(kCore), std::end(kCore), name) != std::end(kCore);
+}
+
+/// True unless the command line runs one of the executable's own commands or only asks for
+/// the version: then OpenCV is never loaded (see imaging_plugin.hpp).
+bool needsImagingCommands(int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--version") return false;
+        if (a == "-v" || a == "--verbose") continue;
+        return a.empty() || a[0] == '-' || !isCoreCommand(a);
+    }
+    return true;  // no command: the usage message lists them all
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -70,18 +90,23 @@ int main(int argc, char** argv) {
     app.add_flag("-v,--verbose", ctx.verbose, "print each stage with its time on stderr");
     app.footer("Run 'riemesh <command> --help' for the options of a command.");
 
-    // Every subcommand: declare registerX in command.hpp, implement it in cmd_x.cpp
-    // (listed in tools/cli/CMakeLists.txt) and call it here.
+    // Every subcommand: declare registerX in command.hpp, implement it in cmd_x.cpp (listed in
+    // tools/cli/CMakeLists.txt) and call it here, or from imaging_commands.cpp when it needs OpenCV.
     riemesh::cli::registerCheck(app, ctx);
     riemesh::cli::registerDistance(app, ctx);
     riemesh::cli::registerConvert(app, ctx);
-    riemesh::cli::registerMetric(app, ctx);
-    riemesh::cli::registerImage(app, ctx);
     riemesh::cli::registerQuality(app, ctx);
     riemesh::cli::registerOptimize(app, ctx);
     riemesh::cli::registerDomain(app, ctx);
     riemesh::cli::registerSample(app, ctx);
-    riemesh::cli::registerTerrain(app, ctx);
+    if (needsImagingCommands(argc, argv)) {
+        try {
+            riemesh::cli::imagingPlugin().registerCommands(app, ctx);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "riemesh: %s\n", e.what());
+            return 1;
+        }
+    }
     for (CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) s->fallthrough();
 
     try {
@@ -111,6 +136,9 @@ int main(int argc, char** argv) {
         std::fflush(stdout);  // the report it refers to comes first, also when both go to one pipe
         std::fprintf(stderr, "riemesh: %s\n", e.what());
         return e.status();
+    } catch (const riemesh::cli::ModuleError& e) {
+        std::fprintf(stderr, "riemesh: %s\n", e.what());
+        return 1;
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "riemesh: out of memory (the input is too large for this machine)\n");
         return 1;

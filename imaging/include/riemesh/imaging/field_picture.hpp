@@ -8,6 +8,7 @@
 
 #include "riemesh/core/grid.hpp"
 #include "riemesh/core/point.hpp"
+#include "riemesh/imaging/picture_options.hpp"
 
 #include <opencv2/core.hpp>
 
@@ -16,20 +17,6 @@
 #include <vector>
 
 namespace riemesh::imaging {
-
-struct FieldPictureOptions {
-    int longSidePx = 800;         ///< length of the picture's longer side, pixels (at least the grid size)
-    int isoLines = 20;            ///< iso-distance lines, evenly spaced over [0, largest finite value]; 0 = none
-    bool labelBoundaries = true;  ///< draw the boundaries between label regions (Voronoi cells) in white
-    /// Draw +y upwards (physical domains, as in the SVG output) instead of downwards (image rows).
-    bool yUp = false;
-};
-
-/// What to draw over the field, in physical coordinates of the field's grid.
-struct FieldOverlay {
-    std::vector<std::vector<core::Point2>> paths;  ///< polylines, drawn in red
-    std::vector<core::Point2> points;              ///< markers (e.g. sources), black with a white ring
-};
 
 /// Renders `field` (non-finite values shown in dark grey) as an 8-bit BGR picture.
 /// `labels` is optional (nullptr); when given it must have the field's geometry.

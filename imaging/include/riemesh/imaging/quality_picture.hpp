@@ -6,19 +6,13 @@
 /// its min / mean / max.
 
 #include "riemesh/core/mesh_quality.hpp"
+#include "riemesh/imaging/picture_options.hpp"
 
 #include <opencv2/core.hpp>
 
 #include <string>
 
 namespace riemesh::imaging {
-
-struct QualityPictureOptions {
-    int panelWidthPx = 380;   ///< width of one histogram panel, pixels (>= 160)
-    int panelHeightPx = 240;  ///< height of one panel, pixels (>= 120)
-    double targetLength = 1;  ///< target edge length L in the metric (metric length units), for the shaded band
-    std::string title;        ///< line above the panels (e.g. the mesh's name); empty = none
-};
 
 /// Renders the six histograms as an 8-bit BGR picture (3 panels by 2). Throws
 /// core::InputError when the panel size is below the minimum.
