@@ -16,6 +16,8 @@ add_library(riemesh_refine SHARED
   src/delaunay_refinement.cpp
   src/geodesic_lloyd.cpp
   src/domain_mesher.cpp
+  src/domain_incremental.cpp
+  src/incremental_refinement.cpp
   src/domain_steps.cpp
   src/mesh_optimization.cpp
   src/reference_mesher.cpp

@@ -64,14 +64,17 @@ void markBand(const core::Domain& domain, core::Grid2<std::uint8_t>& mask) {
 
 }  // namespace
 
+void requireMetricCovers(const core::Domain& domain, const core::MetricField& metric) {
+    const core::Box2 box = domain.bounds();
+    const GridGeometry& mg = metric.geometry();
+    if (!mg.contains(box.min) || !mg.contains(box.max))
+        throw InputError("metric grid " + boxText(mg.minCorner(), mg.maxCorner()) + " does not cover the domain " +
+                         boxText(box.min, box.max));
+}
+
 DomainCanvas makeDomainCanvas(const core::Domain& domain, const core::MetricField* metric, const CanvasOptions& o) {
     const core::Box2 box = domain.bounds();
-    if (metric) {
-        const GridGeometry& mg = metric->geometry();
-        if (!mg.contains(box.min) || !mg.contains(box.max))
-            throw InputError("metric grid " + boxText(mg.minCorner(), mg.maxCorner()) + " does not cover the domain " +
-                             boxText(box.min, box.max));
-    }
+    if (metric) requireMetricCovers(domain, *metric);
     const double width = box.max.x() - box.min.x(), height = box.max.y() - box.min.y();
     const double extent = std::max(width, height);
     const double h = chooseSpacing(domain, metric, o, extent, width, height);

@@ -3,6 +3,7 @@
 #include "riemesh/core/error.hpp"
 #include "riemesh/refine/conforming_triangulation.hpp"
 
+#include "domain_incremental.hpp"
 #include "domain_steps.hpp"
 
 #include <algorithm>
@@ -118,6 +119,15 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
     DomainMeshResult res;
     res.maxRadiusEdge = ro.maxRadiusEdge;
     res.maxCircumradius = ro.maxCircumradius;
+    if (incrementalApplies(metric, options)) {  // Euclidean or constant metric: one CDT, no canvas
+        meshDomainIncrementally(domain, metric, options, ro, res);
+        if (options.steps.any()) {
+            optimizeDomainMesh(domain, metric, options, res);
+            labelTriangles(domain, res.mesh);
+        }
+        res.seconds.total = since(t0);
+        return res;
+    }
     CanvasOptions co = options.canvas;
     if (co.targetEdge <= 0) co.targetEdge = options.targetEdge;
     // Without Lloyd the canvas only steers the refinement (staleness, sizes; the triangulation

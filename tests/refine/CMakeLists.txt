@@ -12,3 +12,4 @@ riemesh_test(refine_domain_mesher_test domain_mesher_test.cpp LIBS riemesh::refi
 riemesh_test(refine_mesh_optimization_test mesh_optimization_test.cpp LIBS riemesh::refine)
 riemesh_test(refine_domain_recipe_test domain_recipe_test.cpp LIBS riemesh::refine)
 riemesh_test(refine_pslg_mesher_test pslg_mesher_test.cpp LIBS riemesh::refine)
+riemesh_test(refine_incremental_refinement_test incremental_refinement_test.cpp LIBS riemesh::refine)

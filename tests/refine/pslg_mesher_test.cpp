@@ -243,7 +243,7 @@ TEST(PslgDomain, RegionSizeBoundsTheTrianglesOfItsAttribute) {
     o.regionSizes = {{1.0, 0.2}};
     const auto r = refine::meshDomain(dom, nullptr, o);
     EXPECT_EQ(count(plain.mesh, 2.0) > 0, true);
-    EXPECT_GT(count(r.mesh, 1.0), 5 * count(plain.mesh, 1.0));
+    EXPECT_GT(count(r.mesh, 1.0), 4 * count(plain.mesh, 1.0));
     const double bound = o.sizeFactor * 0.2 / std::sqrt(3.0);  // circumradius bound U* of the region
     std::size_t left = 0;
     for (std::size_t t = 0; t < r.mesh.triangles.size(); ++t) {

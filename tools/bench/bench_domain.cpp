@@ -16,6 +16,14 @@
 //   F = 1 adds 1,000 interior segments (open cracks of length 0.09, random directions, one per
 //   cell of a 32 x 32 grid, 1,024 in all) and 1,000 free points (one per cell, 0.1 from the
 //   crack's centre); F = 0 is the bare square. Counters: triangles, seconds, s_per_ktri.
+// - BM_LetterVsCgal: samples/letter_a.poly at 28 degrees, about 100k triangles (size 0.028),
+//   then CGAL's Delaunay_mesher_2 at 28 degrees with its edge bound rescaled once so that its
+//   triangle count matches ours (within a few %): seconds, triangles per second and the ratio.
+// - BM_CoastlineVsCgal: a generated fractal coastline (4,096 vertices, two fractal holes of 512
+//   vertices; shortest segment about 0.001 of the domain) at 28 degrees and about 100k
+//   triangles, CGAL matched as above; the memory each adds is measured in a forked child.
+// - BM_LetterMillion: samples/letter_a.poly at 28 degrees and about one million triangles:
+//   seconds and the peak of a forked child.
 // Run one benchmark per process for a meaningful peak: --benchmark_filter=BM_EuclideanHoles
 
 #include "bench_memory.hpp"
@@ -27,10 +35,15 @@
 #include "riemesh/refine/reference_mesher.hpp"
 
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 #include <sys/resource.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <ctime>
 #include <numbers>
+#include <random>
 #include <string>
 
 namespace {
@@ -73,6 +86,133 @@ void BM_EuclideanHoles(benchmark::State& state) {
     state.counters["ratio_to_cgal20"] = r.seconds.total / ref20.seconds;
 }
 BENCHMARK(BM_EuclideanHoles)->Arg(28)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+/// A star-shaped fractal loop around c: radius r (1 + sum of 2^-0.6k amplitude sines with random
+/// phases, k = 1 .. 9 octaves), n vertices at equal angles (star-shaped, hence simple); CCW, or
+/// clockwise for a hole. Deterministic (std::mt19937's raw output, the same everywhere).
+void fractalLoop(core::PolyData& d, core::Point2 c, double r, int n, double amplitude, std::uint32_t seed, bool hole) {
+    std::mt19937 rng(seed);
+    std::vector<std::pair<double, double>> waves;  // (frequency, phase)
+    for (int k = 0; k < 9; ++k)
+        for (int j = 0; j < 3; ++j)
+            waves.push_back({std::exp2(k) * (1 + j) + j, 2 * std::numbers::pi * double(rng()) / 4294967296.0});
+    const int base = int(d.vertices.size());
+    for (int i = 0; i < n; ++i) {
+        const double t = 2 * std::numbers::pi * (hole ? n - i : i) / n;
+        double f = 0, norm = 0;
+        for (const auto& [freq, phase] : waves) {
+            const double a = std::pow(freq, -0.6);
+            f += a * std::sin(freq * t + phase);
+            norm += a;
+        }
+        const double rad = r * (1 + amplitude * f / norm * 2.5);
+        d.vertices.push_back(c + rad * core::Point2(std::cos(t), std::sin(t)));
+    }
+    for (int i = 0; i < n; ++i) d.segments.push_back({base + i, base + (i + 1) % n, hole ? 2 : 1});
+}
+
+/// The coastline of BM_CoastlineVsCgal: the outer loop of radius 0.5 and two holes.
+core::Domain coastline() {
+    core::PolyData d;
+    fractalLoop(d, {0, 0}, 0.5, 4096, 0.12, 7, false);
+    fractalLoop(d, {-0.17, 0.02}, 0.07, 512, 0.12, 11, true);
+    fractalLoop(d, {0.16, -0.05}, 0.06, 512, 0.12, 13, true);
+    d.holes = {{-0.17, 0.02}, {0.16, -0.05}};
+    return core::Domain(std::move(d));
+}
+
+/// Process CPU seconds so far (the machine is shared: wall time counts the neighbours too).
+double cpuSeconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
+
+/// CGAL at 28 degrees with its edge bound rescaled once from our longest edge so that its
+/// triangle count matches `triangles`; the second run's wall time is in `seconds`, its CPU time
+/// in `cpu`.
+refine::ReferenceMeshResult matchedCgal(const core::Domain& dom, double longestEdge, std::size_t triangles,
+                                        double& cpu) {
+    const auto first = refine::cgalReferenceMesh(dom, 28, longestEdge);
+    const double f = std::sqrt(double(first.mesh.triangles.size()) / double(triangles));
+    const double c0 = cpuSeconds();
+    auto r = refine::cgalReferenceMesh(dom, 28, longestEdge * f);
+    cpu = cpuSeconds() - c0;
+    return r;
+}
+
+/// Ours then the matched CGAL on `dom` at size `size`: times, counts, rates, and (with
+/// `memory`) the memory each adds, measured in forked children.
+void versusCgal(benchmark::State& state, const core::Domain& dom, double size, bool memory) {
+    refine::DomainMeshOptions o;
+    o.minAngleDeg = 28;
+    o.targetEdge = size;
+    refine::DomainMeshResult r;
+    double cpu = 0, cgalCpu = 0;
+    for (auto _ : state) {
+        const double c0 = cpuSeconds();
+        r = refine::meshDomain(dom, nullptr, o);
+        cpu = cpuSeconds() - c0;
+        benchmark::DoNotOptimize(r.mesh.triangles.data());
+    }
+    const double tri = double(r.mesh.triangles.size());
+    const auto q = core::measureQuality(r.mesh, nullptr);
+    const auto ref = matchedCgal(dom, q.edgeLength.max, r.mesh.triangles.size(), cgalCpu);
+    const double cgalTri = double(ref.mesh.triangles.size());
+    state.counters["vertices_in"] = double(dom.vertices().size());
+    state.counters["tri"] = tri;
+    state.counters["min_angle"] = q.minAngleDeg.min;
+    state.counters["s_ours"] = r.seconds.total;
+    state.counters["tri_per_s"] = tri / r.seconds.total;
+    state.counters["cgal_tri"] = cgalTri;
+    state.counters["cgal_s"] = ref.seconds;
+    state.counters["cgal_tri_per_s"] = cgalTri / ref.seconds;
+    state.counters["ratio_time_per_tri"] = (r.seconds.total / tri) / (ref.seconds / cgalTri);
+    state.counters["cpu_s_ours"] = cpu;
+    state.counters["cpu_s_cgal"] = cgalCpu;
+    state.counters["cpu_ratio_per_tri"] = (cpu / tri) / (cgalCpu / cgalTri);
+    if (!memory) return;
+    const double cgalEdge = q.edgeLength.max * std::sqrt(cgalTri / tri);
+    malloc_trim(0);  // the children start from what this process really holds
+    state.counters["MB_ours"] =
+        riemesh::bench::childPeakBytes(
+            state, [&] { benchmark::DoNotOptimize(refine::meshDomain(dom, nullptr, o)); }, true) /
+        1048576.0;
+    state.counters["MB_cgal"] =
+        riemesh::bench::childPeakBytes(
+            state, [&] { benchmark::DoNotOptimize(refine::cgalReferenceMesh(dom, 28, cgalEdge)); }, true) /
+        1048576.0;
+}
+
+void BM_LetterVsCgal(benchmark::State& state) { versusCgal(state, letter(), 0.028, true); }
+BENCHMARK(BM_LetterVsCgal)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_CoastlineVsCgal(benchmark::State& state) {
+    const core::Domain dom = coastline();
+    const auto [seg, shortest] = dom.shortestSegment();
+    state.counters["shortest_segment"] = shortest;
+    versusCgal(state, dom, double(state.range(0)) * 1e-4, true);
+}
+BENCHMARK(BM_CoastlineVsCgal)->Arg(40)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_LetterMillion(benchmark::State& state) {
+    const core::Domain dom = letter();
+    refine::DomainMeshOptions o;
+    o.minAngleDeg = 28;
+    o.targetEdge = 0.0088;
+    refine::DomainMeshResult r;
+    double mb = 0;
+    for (auto _ : state) {
+        mb = riemesh::bench::childPeakBytes(
+                 state, [&] { benchmark::DoNotOptimize(refine::meshDomain(dom, nullptr, o)); }, false) /
+             1048576.0;
+        const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = cpuSeconds();
+        r = refine::meshDomain(dom, nullptr, o);
+        state.counters["cpu_s_ours"] = cpuSeconds() - c0;
+        state.counters["s_ours"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    state.counters["tri"] = double(r.mesh.triangles.size());
+    state.counters["min_angle"] = minAngle(r.mesh);
+    state.counters["peak_MB_child"] = mb;
+}
+BENCHMARK(BM_LetterMillion)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 core::MetricField issueMetric(int n) {
     core::GridGeometry g;

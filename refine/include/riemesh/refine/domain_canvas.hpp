@@ -44,6 +44,9 @@ struct DomainCanvas {
     const core::GridGeometry& geometry() const { return metric.geometry(); }
 };
 
+/// Throws InputError naming both rectangles unless `metric` covers the domain's bounding box.
+void requireMetricCovers(const core::Domain& domain, const core::MetricField& metric);
+
 /// Builds the canvas. `metric` (nullptr = Euclidean) must cover the domain's bounding box
 /// (InputError naming both rectangles otherwise); it is sampled bilinearly on the canvas.
 /// Throws InputError for a non-positive explicit spacing that gives more than maxNodes nodes.
