@@ -2,6 +2,7 @@
 
 #include "riemesh/core/domain.hpp"
 #include "riemesh/core/mesh_quality.hpp"
+#include "riemesh/refine/conforming_triangulation.hpp"
 #include "riemesh/refine/domain_mesher.hpp"
 #include "test_meshes.hpp"
 
@@ -151,14 +152,15 @@ TEST(Smoothing, AnisotropicOdtImprovesQualityInTheMetric) {
 }
 
 TEST(Smoothing, QualityFloorKeepsTrianglesFromFlatteningAgainstLongEdges) {
-    // The 10-degree wedge: next to the tip the mesher leaves long boundary edges, and unguarded
-    // ODT moves flatten triangles against them (the local energy still drops).
-    refine::DomainMeshOptions mo;
-    mo.minAngleDeg = 20;
-    mo.targetEdge = 0.1;
+    // The 10-degree wedge: next to the tip the canvas refinement (protecting balls, see
+    // delaunay_refinement.hpp) leaves long boundary edges, and unguarded ODT moves flatten
+    // triangles against them (the local energy still drops).
+    const core::Domain dom = core::readPoly(std::string(RIEMESH_SOURCE_DIR) + "/samples/sharp_wedge.poly");
+    refine::RefinementOptions ro;
+    ro.maxRadiusEdge = refine::radiusEdgeForMinAngle(20);
+    ro.maxCircumradius = 1.4 * 0.1 / std::sqrt(3.0);
     const core::TriMesh mesh =
-        refine::meshDomain(core::readPoly(std::string(RIEMESH_SOURCE_DIR) + "/samples/sharp_wedge.poly"), nullptr, mo)
-            .mesh;
+        refine::compactMesh(refine::refineDomain(dom, refine::makeDomainCanvas(dom, nullptr), ro).mesh);
     const double q0 = core::measureQuality(mesh, nullptr).q.min;
     SmoothingOptions o;
     o.maxIterations = 5;
