@@ -128,6 +128,7 @@ TEST(IncrementalRefinement, SmallInputAnglesKeepTheShellBoundAndTheSizeEverywher
     cases.push_back({"sharp_wedge.poly", load("sharp_wedge.poly"), 0.5});
     cases.push_back({"6 degree wedge", wedge(6), 0.05});
     cases.push_back({"1 degree wedge", wedge(1), 0.05});
+    cases.push_back({"0.5 degree needle", wedge(0.5), 0.05});
     cases.push_back({"hole touching the boundary", holeTouchingTheBoundary(), 0.05});
     for (const Case& k : cases) {
         SCOPED_TRACE(k.name);
