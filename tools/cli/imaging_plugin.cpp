@@ -50,8 +50,7 @@ const ImagingPlugin& loadPlugin() {
         return *plugin;  // the handle stays open for the life of the process
     }
     throw ModuleError(std::string("cannot load the imaging commands module: tried ") + tried +
-                             "; reinstall riemesh or set " + kImagingPluginEnv + " to the path of " +
-                             kImagingPluginFile);
+                      "; reinstall riemesh or set " + kImagingPluginEnv + " to the path of " + kImagingPluginFile);
 }
 
 }  // namespace
