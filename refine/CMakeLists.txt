@@ -15,6 +15,7 @@ add_library(riemesh_refine SHARED
   src/domain_canvas.cpp
   src/delaunay_refinement.cpp
   src/geodesic_lloyd.cpp
+  src/domain_budget.cpp
   src/domain_mesher.cpp
   src/domain_steps.cpp
   src/mesh_optimization.cpp

@@ -41,10 +41,11 @@ RefinementOptions refinementOptions(const DomainMeshOptions& o) {
 }
 
 /// Runs a refiner round by round with progress; throws when the point budget stops it.
-RefinementStop runRefiner(DelaunayRefiner& r, const DomainMeshOptions& o, const std::string& stage) {
+RefinementStop runRefiner(DelaunayRefiner& r, const DomainMeshOptions& o, const std::string& stage,
+                          Clock::time_point t0) {
     r.init();
     while (r.step())
-        if (o.progress) o.progress(stage, r.stats().rounds, r.points().size());
+        if (o.progress) o.progress({stage, r.stats().rounds, r.points().size(), r.mesh().triangles.size(), since(t0)});
     if (r.stopReason() == RefinementStop::PointBudget)
         throw InputError(stage + " reached the point budget of " + std::to_string(o.maxPoints) +
                          " points before the bounds held (with a varying metric the budget is at most 20 times "
@@ -115,6 +116,7 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
     RefinementOptions ro = refinementOptions(options);
     faceBounds(domain, options, ro);
     if (options.lloydIterations < 0) throw InputError("Lloyd iterations must be >= 0");
+    requireWithinBudget(estimateMeshSize(domain, metric, options), options);
     DomainMeshResult res;
     res.maxRadiusEdge = ro.maxRadiusEdge;
     res.maxCircumradius = ro.maxCircumradius;
@@ -138,7 +140,7 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
         RefinementOptions seed = ro;
         seed.tensor = TriangleTensor::CornerMean;
         DelaunayRefiner first(domain, canvas, seed);
-        runRefiner(first, budgeted, "refinement (size calibration)");
+        runRefiner(first, budgeted, "refinement (size calibration)", t0);
         const double f = std::clamp(
             options.sizeFactor * std::sqrt(double(first.mesh().triangles.size()) / std::max(res.idealTriangles, 1.0)),
             1.1, 2.0);
@@ -149,7 +151,7 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
     // metric turns, a better start (the refinement after Lloyd measures at the centroid).
     if (options.lloydIterations > 0) ro2.tensor = TriangleTensor::CornerMean;
     DelaunayRefiner refiner(domain, canvas, ro2);
-    res.stop = runRefiner(refiner, budgeted, "refinement");
+    res.stop = runRefiner(refiner, budgeted, "refinement", t0);
     res.refinement = refiner.stats();
     res.canvasBytes = refiner.memoryBytes() + canvas.geometry().size() * (sizeof(core::Tensor2) + 2);
     res.seconds.refine = since(t);
@@ -168,7 +170,8 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
         GeodesicLloyd lloyd(domain, canvas, refiner.points(), lo, fixed);
         lloyd.init();
         while (lloyd.step())
-            if (options.progress) options.progress("lloyd", int(lloyd.energy().size()) - 1, lloyd.points().size());
+            if (options.progress)
+                options.progress({"lloyd", int(lloyd.energy().size()) - 1, lloyd.points().size(), 0, since(t0)});
         res.lloyd = lloyd.result();
         res.seconds.lloyd = since(t);
 
@@ -176,7 +179,7 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
         ro2.tensor = ro.tensor;
         second = std::make_unique<DelaunayRefiner>(domain, canvas, ro2, res.lloyd.points);
         again = second.get();
-        res.stop = runRefiner(*again, budgeted, "refinement after Lloyd");
+        res.stop = runRefiner(*again, budgeted, "refinement after Lloyd", t0);
         res.rerefinement = again->stats();
         res.seconds.rerefine = since(t);
         last = again;

@@ -141,3 +141,60 @@ TEST(DomainMesher, BadInput) {
         EXPECT_NE(std::string(e.what()).find("point budget"), std::string::npos) << e.what();
     }
 }
+
+TEST(DomainMesher, SizeEstimateMatchesTheMeshAndRefusesAnImpossibleSize) {
+    const Domain dom = load("square_hole.poly");
+    const MetricField metric = rotatingMetric(square(-1, 11, 240), 1.0, 0.1, 20);
+    for (const MetricField* m : {static_cast<const MetricField*>(nullptr), &metric}) {
+        refine::DomainMeshOptions o;
+        o.targetEdge = m ? 1.0 : 0.3;
+        const refine::MeshSizeEstimate e = refine::estimateMeshSize(dom, m, o);
+        EXPECT_NEAR(e.points, 0.5 * e.triangles, 1e-9 * e.triangles);
+        const auto r = refine::meshDomain(dom, m, o);
+        const double t = double(r.mesh.triangles.size());
+        std::printf("%s: estimate %.0f triangles, meshed %.0f\n", m ? "metric" : "Euclidean", e.triangles, t);
+        EXPECT_GT(e.triangles, 0.7 * t) << (m ? "metric" : "Euclidean");
+        EXPECT_LT(e.triangles, 1.5 * t) << (m ? "metric" : "Euclidean");
+        // A budget below the estimate: refused before any work, the message naming both.
+        o.maxPoints = std::size_t(0.5 * e.points);
+        try {
+            refine::meshDomain(dom, m, o);
+            FAIL() << "a size above the budget was meshed";
+        } catch (const core::InputError& err) {
+            const std::string what = err.what();
+            EXPECT_NE(what.find("point budget of " + std::to_string(o.maxPoints)), std::string::npos) << what;
+            EXPECT_NE(what.find("triangles"), std::string::npos) << what;
+        }
+    }
+    refine::DomainMeshOptions tiny;
+    tiny.targetEdge = 1e-9;
+    EXPECT_GT(refine::estimateMeshSize(dom, nullptr, tiny).points, 1e18);
+    EXPECT_THROW(refine::meshDomain(dom, nullptr, tiny), core::InputError);
+}
+
+TEST(DomainMesher, ProgressReportsEveryRoundWithItsCounts) {
+    const Domain dom = load("key.poly");
+    refine::DomainMeshOptions o;
+    o.minAngleDeg = 28;
+    o.targetEdge = 0.3;
+    o.lloydIterations = 2;
+    std::vector<refine::DomainMeshProgress> seen;
+    o.progress = [&](const refine::DomainMeshProgress& p) { seen.push_back(p); };
+    const auto r = refine::meshDomain(dom, nullptr, o);
+    ASSERT_FALSE(seen.empty());
+    int refinementRounds = 0, lloydIterations = 0;
+    for (std::size_t k = 0; k < seen.size(); ++k) {
+        if (k > 0) {
+            EXPECT_GE(seen[k].seconds, seen[k - 1].seconds);
+        }
+        EXPECT_GT(seen[k].points, 0u);
+        if (seen[k].stage == "lloyd") {
+            ++lloydIterations;
+            continue;
+        }
+        EXPECT_GT(seen[k].triangles, 0u) << seen[k].stage;
+        if (seen[k].stage == "refinement") ++refinementRounds;
+    }
+    EXPECT_EQ(refinementRounds, r.refinement.rounds);
+    EXPECT_EQ(lloydIterations, 2);
+}

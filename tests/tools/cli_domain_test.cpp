@@ -279,3 +279,20 @@ TEST(CliDomain, RegionAttributesSizesAndMarkers) {
     EXPECT_NE(bad.err.find("no region of the domain has this attribute"), std::string::npos) << bad.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/bad.ele"));
 }
+
+TEST(CliDomain, ASizeFarBelowTheBudgetIsRefusedAtOnce) {
+    const std::string dir = scratchDir("domain_budget");
+    const auto r = runCli("domain " + sample("square_hole.poly") + " --size 1e-9 -o " + dir + "/m.msh --report " + dir +
+                          "/m.json");
+    EXPECT_EQ(r.status, 1) << r.out;
+    EXPECT_NE(r.err.find("point budget of 20000000 points"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("triangles"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/m.msh"));
+    EXPECT_FALSE(std::filesystem::exists(dir + "/m.json"));
+    // --max-points sets the budget: a size that fits the default is refused under a small one.
+    const auto s =
+        runCli("domain " + sample("square_hole.poly") + " --size 0.05 --max-points 1000 -o " + dir + "/s.msh");
+    EXPECT_EQ(s.status, 1) << s.out;
+    EXPECT_NE(s.err.find("point budget of 1000 points"), std::string::npos) << s.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/s.msh"));
+}

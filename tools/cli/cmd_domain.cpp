@@ -223,8 +223,12 @@ void run(const DomainArgs& given, const Context& ctx) {
         Stage s(ctx, "metric");
         metric = loadMetric(a.metric);
     }
-    o.progress = [](const std::string& stage, int round, std::size_t points) {
-        if (round % 10 == 0) std::fprintf(stderr, "riemesh: %s: round %d, %zu points\n", stage.c_str(), round, points);
+    // Progress on stderr once a run has taken a second, then at most once a second.
+    o.progress = [next = 1.0](const refine::DomainMeshProgress& p) mutable {
+        if (p.seconds < next) return;
+        next = p.seconds + 1;
+        std::fprintf(stderr, "riemesh: %s: round %d, %zu points, %zu triangles, %.1f s\n", p.stage.c_str(), p.round,
+                     p.points, p.triangles, p.seconds);
     };
     refine::DomainMeshResult r;
     {
@@ -287,7 +291,9 @@ void registerDomain(CLI::App& app, const Context& ctx) {
     cmd->add_option("--min-angle", a->minAngle, "smallest angle in degrees (<= 34; rho = 1 / (2 sin angle))");
     cmd->add_option("--lloyd", a->lloyd, "geodesic Lloyd iterations after refinement")->check(CLI::Range(0, 10000));
     cmd->add_option("--canvas-spacing", a->canvasSpacing, "canvas node spacing (physical units; default automatic)");
-    cmd->add_option("--max-points", a->maxPoints, "point budget; refinement stops with an error when reached");
+    cmd->add_option("--max-points", a->maxPoints,
+                    "point budget (default 20000000): a size whose estimated point count exceeds it is refused at "
+                    "once, and refinement stops with an error when it reaches it");
     cmd->add_option("--region-size", a->regionSizes,
                     "ATTRIBUTE=SIZE: target edge length in the regions with that attribute (repeatable); a "
                     "region's max area in the .poly applies too");

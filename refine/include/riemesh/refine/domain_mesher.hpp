@@ -30,7 +30,8 @@
 ///
 /// Errors (core::InputError, nothing returned): a bad domain or metric, a metric that does not
 /// cover the domain, a size <= 0, a min angle above 34 degrees (refinement would not
-/// terminate), and a run that reaches the point budget ("... point budget of N points ...").
+/// terminate), a size whose estimated point count (estimateMeshSize) exceeds the point budget
+/// (refused before any work), and a run that reaches the point budget ("... point budget of N points ...").
 
 #include "riemesh/core/domain.hpp"
 #include "riemesh/core/metric_field.hpp"
@@ -50,6 +51,15 @@
 
 namespace riemesh::refine {
 
+/// One progress report of meshDomain (after each refinement round and Lloyd iteration).
+struct DomainMeshProgress {
+    std::string stage;          ///< "refinement", "lloyd", "refinement after Lloyd", ...
+    int round = 0;              ///< round or iteration of the stage (from 1)
+    std::size_t points = 0;     ///< points of the sample
+    std::size_t triangles = 0;  ///< triangles of the current triangulation (0 for Lloyd)
+    double seconds = 0;         ///< wall-clock seconds since meshDomain started
+};
+
 struct DomainMeshOptions {
     /// Minimum angle in degrees (> 0 overrides maxRadiusEdge by rho* = 1 / (2 sin theta)); <= 34.
     double minAngleDeg = 0;
@@ -68,12 +78,14 @@ struct DomainMeshOptions {
     /// the regions with that attribute get U* = sizeFactor x L / sqrt(3) when it is below the
     /// global one. A region's max area (its .poly record) bounds its triangles' physical area.
     std::vector<std::pair<double, double>> regionSizes;
-    int lloydIterations = 0;            ///< geodesic Lloyd iterations after refinement (0 = none)
-    std::size_t maxPoints = 5'000'000;  ///< point budget of each refinement (points)
-    CanvasOptions canvas;               ///< canvas resolution (automatic; at most 1.5 nodes per edge without Lloyd)
-    BoundarySamplingOptions boundary;   ///< small-angle protection
-    /// Called after each refinement round and Lloyd iteration: (stage, round or iteration, points).
-    std::function<void(const std::string&, int, std::size_t)> progress;
+    int lloydIterations = 0;  ///< geodesic Lloyd iterations after refinement (0 = none)
+    /// Point budget (points): meshDomain refuses at once when the estimate of the size
+    /// (estimateMeshSize) exceeds it, and each refinement stops with an error when it reaches it.
+    std::size_t maxPoints = 20'000'000;
+    CanvasOptions canvas;              ///< canvas resolution (automatic; at most 1.5 nodes per edge without Lloyd)
+    BoundarySamplingOptions boundary;  ///< small-angle protection
+    /// Called after each refinement round and Lloyd iteration (the library prints nothing).
+    std::function<void(const DomainMeshProgress&)> progress;
     /// Optimisation steps on the output (none by default, as `riemesh domain` without step
     /// options), in the domain's metric. The domain's input vertices and the boundary vertices
     /// of the triangles next to small input angles stay fixed (they replace any
@@ -121,6 +133,22 @@ struct DomainMeshResult {
     std::size_t trianglesAboveAfterSteps = 0;
     std::size_t trianglesAboveAtEnd = 0;  ///< ... in the output (after the repair)
 };
+
+/// The size of the mesh that options ask for, estimated before any work.
+struct MeshSizeEstimate {
+    double metricArea = 0;  ///< the domain's area in the metric (integral of sqrt(det M)), metric units^2
+    double triangles = 0;   ///< sum over faces of max(metric area / (sqrt(3)/4 L^2), area / max area)
+    double points = 0;      ///< triangles / 2 (Euler's relation for a large planar triangulation)
+};
+
+/// Estimates the output size from the domain's area in the metric (sampled on at most about
+/// 256 x 256 nodes), the target edge L (a region's own size where smaller) and the regions' max
+/// areas; zero triangles when neither a size nor a max area bounds them (quality only).
+MeshSizeEstimate estimateMeshSize(const core::Domain& domain, const core::MetricField* metric,
+                                  const DomainMeshOptions& options);
+
+/// Throws InputError naming the estimate and the budget when e.points exceeds options.maxPoints.
+void requireWithinBudget(const MeshSizeEstimate& e, const DomainMeshOptions& options);
 
 /// Runs the pipeline. `metric` nullptr = Euclidean.
 DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField* metric,
