@@ -45,19 +45,6 @@ MetricField MetricField::isotropic(const Grid2<double>& scalar, ScalarKind kind,
     return MetricField(std::move(t));
 }
 
-Tensor2 MetricField::at(const Point2& p) const {
-    const GridGeometry& g = geometry();
-    const Point2 q = g.toGrid(p);
-    const double x = std::clamp(q.x(), 0.0, double(g.width - 1));
-    const double y = std::clamp(q.y(), 0.0, double(g.height - 1));
-    const int c0 = std::min(int(x), std::max(g.width - 2, 0));
-    const int r0 = std::min(int(y), std::max(g.height - 2, 0));
-    const int c1 = std::min(c0 + 1, g.width - 1);
-    const int r1 = std::min(r0 + 1, g.height - 1);
-    const double fx = x - c0, fy = y - r0;
-    return (1 - fy) * ((1 - fx) * t_(r0, c0) + fx * t_(r0, c1)) + fy * ((1 - fx) * t_(r1, c0) + fx * t_(r1, c1));
-}
-
 double MetricField::edgeLength(const Point2& p, const Point2& q) const {
     const Tensor2 m = 0.5 * (at(p) + at(q));
     return m.norm(q - p);

@@ -70,13 +70,28 @@ int idealValence(const HalfEdgeMesh& m, int v) {
 FlipResult flipEdges(HalfEdgeMesh& m, const core::MetricField* metric, const FlipOptions& o) {
     FlipResult r;
     r.stop = OptimizeStop::MaxIterations;
+    // The first sweep visits every edge; later ones only the edges whose quad a flip of the
+    // previous sweep changed (the criteria depend on the quad's four vertices alone).
+    std::vector<int> touched;
+    detail::EdgesNear near;
     for (int sweep = 0; sweep < o.maxSweeps; ++sweep) {
         std::size_t flips = 0;
-        detail::forEachFlippable(m, [&](int h) {
+        std::vector<int> changed;
+        const auto visit = [&](int h) {
             const bool wanted = o.criterion == FlipCriterion::MetricDelaunay ? violatesMetricDelaunay(m, h, metric)
                                                                              : valenceFlipWanted(m, h, metric, o);
-            if (wanted && m.canFlip(h) && m.flip(h)) ++flips;
-        });
+            if (!wanted || !m.canFlip(h)) return;
+            const Quad q = quadOf(m, h);
+            if (!m.flip(h)) return;
+            ++flips;
+            changed.insert(changed.end(), {q.a, q.b, q.c, q.d});
+        };
+        if (sweep == 0)
+            detail::forEachFlippable(m, visit);
+        else
+            for (int h : near.collect(m, touched))
+                if (detail::EdgesNear::stillFlippable(m, h)) visit(h);
+        touched = std::move(changed);
         r.flips += flips;
         r.sweeps = sweep + 1;
         if (flips == 0) {

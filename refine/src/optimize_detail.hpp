@@ -8,6 +8,7 @@
 #include "riemesh/core/metric_field.hpp"
 #include "riemesh/refine/mesh_topology.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -61,6 +62,45 @@ void forEachFlippable(const HalfEdgeMesh& m, F&& f) {
         if (g > h && !m.isConstrained(h)) f(h);
     }
 }
+
+/// Edges of the triangles around a set of vertices, each once: the worklist of a local pass.
+/// After an edit that moved or re-linked those vertices, these are the only edges whose quad
+/// (both triangles) changed, so the only ones a criterion of the quad can judge differently.
+class EdgesNear {
+public:
+    /// The interior, unconstrained edges of the triangles around `vertices` (dead vertices
+    /// skipped), as the half-edge h with twin(h) > h.
+    const std::vector<int>& collect(const HalfEdgeMesh& m, const std::vector<int>& vertices) {
+        out_.clear();
+        stamp_.resize(std::size_t(3 * m.triangleSlots()), 0);
+        if (++mark_ == 0) std::fill(stamp_.begin(), stamp_.end(), 0), mark_ = 1;
+        for (int v : vertices) {
+            if (!m.vertexAlive(v)) continue;
+            m.forEachOutgoing(v, [&](int h) {
+                const int t = h / 3;
+                for (int e = 3 * t; e < 3 * t + 3; ++e) {
+                    const int g = m.twin(e);
+                    if (g < 0) continue;
+                    const int k = std::min(e, g);
+                    if (stamp_[std::size_t(k)] == mark_) continue;
+                    stamp_[std::size_t(k)] = mark_;
+                    if (!m.isConstrained(k)) out_.push_back(k);
+                }
+            });
+        }
+        return out_;
+    }
+    /// True when half-edge h (from collect()) is still an interior, unconstrained edge with
+    /// twin(h) > h (earlier edits of the pass may have changed it).
+    static bool stillFlippable(const HalfEdgeMesh& m, int h) {
+        return m.triangleAlive(h / 3) && m.twin(h) > h && !m.isConstrained(h);
+    }
+
+private:
+    std::vector<unsigned> stamp_;
+    unsigned mark_ = 0;
+    std::vector<int> out_;
+};
 
 /// Builds a HalfEdgeMesh of `mesh` (validating it), runs step on it and writes the result back;
 /// the step's result receives, per input vertex, its index in the written-back mesh

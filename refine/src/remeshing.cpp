@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <cmath>
 #include <tuple>
+#include <utility>
 
 namespace riemesh::refine {
 
@@ -31,16 +32,31 @@ void forEachEdge(const HalfEdgeMesh& m, F&& f) {
     }
 }
 
+/// The edges longer (or shorter) than limit, longest (shortest) first: every edge when
+/// `around` is null, else only the edges at the vertices it lists (the only ones an edit of
+/// the previous pass changed: local work).
 std::vector<EdgeLen> edgesBy(const HalfEdgeMesh& m, const core::MetricField* metric, int samples, bool longer,
-                             double limit) {
+                             double limit, const std::vector<int>* around = nullptr) {
     std::vector<EdgeLen> out;
-    forEachEdge(m, [&](int h) {
-        const int a = m.origin(h), b = m.target(h);
+    const auto consider = [&](int a, int b) {
         const double len = metricLength(metric, m.position(a), m.position(b), samples);
         if (longer ? len > limit : len < limit) out.push_back({len, a, b});
+    };
+    if (!around) {
+        forEachEdge(m, [&](int h) { consider(m.origin(h), m.target(h)); });
+    } else {
+        for (int v : *around)
+            if (m.vertexAlive(v))
+                for (int x : m.neighbourVertices(v)) consider(std::min(v, x), std::max(v, x));
+    }
+    std::sort(out.begin(), out.end(), [longer](const EdgeLen& x, const EdgeLen& y) {
+        if (x.len != y.len) return longer ? x.len > y.len : x.len < y.len;
+        return std::pair(x.a, x.b) < std::pair(y.a, y.b);
     });
-    std::sort(out.begin(), out.end(),
-              [longer](const EdgeLen& x, const EdgeLen& y) { return longer ? x.len > y.len : x.len < y.len; });
+    // An edge between two listed vertices came twice (the same length: the same order of ends).
+    out.erase(std::unique(out.begin(), out.end(),
+                          [](const EdgeLen& x, const EdgeLen& y) { return x.a == y.a && x.b == y.b; }),
+              out.end());
     return out;
 }
 
@@ -87,9 +103,12 @@ std::vector<double> metricEdgeLengths(const HalfEdgeMesh& m, const core::MetricF
 
 std::size_t splitLongEdges(HalfEdgeMesh& m, const core::MetricField* metric, double limit, int samples) {
     std::size_t splits = 0;
+    std::vector<int> added;  // the vertices the previous pass inserted
     for (int pass = 0; pass < 16; ++pass) {
         std::size_t now = 0;
-        for (const EdgeLen& e : edgesBy(m, metric, samples, true, limit)) {
+        const std::vector<EdgeLen> todo = edgesBy(m, metric, samples, true, limit, pass > 0 ? &added : nullptr);
+        added.clear();
+        for (const EdgeLen& e : todo) {
             const int h = edgeOf(m, e.a, e.b);
             if (h < 0) continue;
             const int a = m.origin(h), b = m.target(h), g = m.twin(h);
@@ -103,7 +122,7 @@ std::size_t splitLongEdges(HalfEdgeMesh& m, const core::MetricField* metric, dou
                      positiveTriangle(q, m.position(a), m.position(d));
             }
             if (!ok) continue;
-            m.split(h, q);
+            added.push_back(m.split(h, q));
             ++now;
         }
         splits += now;
@@ -114,13 +133,23 @@ std::size_t splitLongEdges(HalfEdgeMesh& m, const core::MetricField* metric, dou
 
 std::size_t collapseShortEdges(HalfEdgeMesh& m, const core::MetricField* metric, double low, double high, int samples) {
     std::size_t collapses = 0;
+    std::vector<int> changed;  // the kept vertices of the previous pass's collapses and their neighbours
     for (int pass = 0; pass < 16; ++pass) {
         std::size_t now = 0;
-        for (const EdgeLen& e : edgesBy(m, metric, samples, false, low)) {
+        const std::vector<EdgeLen> todo = edgesBy(m, metric, samples, false, low, pass > 0 ? &changed : nullptr);
+        changed.clear();
+        for (const EdgeLen& e : todo) {
             if (!m.vertexAlive(e.a) || !m.vertexAlive(e.b) || edgeOf(m, e.a, e.b) < 0) continue;
             if (metricLength(metric, m.position(e.a), m.position(e.b), samples) >= low) continue;
-            if (tryCollapse(m, metric, e.a, e.b, high, samples) || tryCollapse(m, metric, e.b, e.a, high, samples))
-                ++now;
+            int kept = -1;
+            if (tryCollapse(m, metric, e.a, e.b, high, samples))
+                kept = e.b;
+            else if (tryCollapse(m, metric, e.b, e.a, high, samples))
+                kept = e.a;
+            if (kept < 0) continue;
+            ++now;
+            changed.push_back(kept);
+            for (int x : m.neighbourVertices(kept)) changed.push_back(x);
         }
         collapses += now;
         if (now == 0) break;

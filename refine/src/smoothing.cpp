@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <cmath>
+#include <limits>
 
 namespace riemesh::refine {
 
@@ -83,11 +84,13 @@ Smoother::Smoother(HalfEdgeMesh& mesh, const core::MetricField* metric, const Sm
 void Smoother::init() {
     result_ = {};
     result_.energies.push_back(smoothingEnergy(mesh_, metric_, options_.method));
+    active_.assign(std::size_t(mesh_.vertexSlots()), 1);
     initialised_ = true;
     done_ = options_.maxIterations <= 0;
 }
 
-double Smoother::moveVertex(int v) {
+double Smoother::moveVertex(int v, double& energyChange, double& shortestEdge) {
+    energyChange = shortestEdge = 0;
     const VertexKind kind = mesh_.kind(v);
     if (kind == VertexKind::Corner || (kind == VertexKind::Curve && !options_.slideCurveVertices)) return 0;
     const Point2 p = mesh_.position(v);
@@ -95,6 +98,10 @@ double Smoother::moveVertex(int v) {
     thread_local std::vector<std::pair<int, int>> star;
     star.clear();
     mesh_.forEachOutgoing(v, [&](int h) { star.emplace_back(mesh_.target(h), mesh_.target(HalfEdgeMesh::next(h))); });
+    double shortest2 = std::numeric_limits<double>::infinity();
+    for (const auto& [b, c] : star)
+        shortest2 = std::min({shortest2, (mesh_.position(b) - p).squaredNorm(), (mesh_.position(c) - p).squaredNorm()});
+    shortestEdge = std::sqrt(shortest2);
     double sumW = 0, e0 = 0, q0 = 1;
     Point2 sumOff(0, 0);
     for (const auto& [b, c] : star) {
@@ -140,6 +147,7 @@ double Smoother::moveVertex(int v) {
             e1 += odtTriangleEnergy(q, pb, pc, m);
         }
         if (!ok || !(e1 <= e0)) continue;
+        energyChange = e1 - e0;
         if (kind == VertexKind::Curve)
             mesh_.slideOnCurve(v, lambda * ds);
         else
@@ -151,35 +159,66 @@ double Smoother::moveVertex(int v) {
     return 0;
 }
 
-std::size_t Smoother::flipSweep() {
-    std::size_t flips = 0;
-    detail::forEachFlippable(mesh_, [&](int h) {
-        const int g = mesh_.twin(h);
-        const int a = mesh_.origin(h), b = mesh_.target(h), c = mesh_.origin(HalfEdgeMesh::prev(h)),
-                  d = mesh_.origin(HalfEdgeMesh::prev(g));
-        const Point2 &pa = mesh_.position(a), &pb = mesh_.position(b), &pc = mesh_.position(c), &pd = mesh_.position(d);
-        if (!positiveTriangle(pa, pd, pc) || !positiveTriangle(pd, pb, pc)) return;
-        const double before = odtTriangleEnergy(pa, pb, pc, triangleMetric(metric_, pa, pb, pc)) +
-                              odtTriangleEnergy(pb, pa, pd, triangleMetric(metric_, pb, pa, pd));
-        const double after = odtTriangleEnergy(pa, pd, pc, triangleMetric(metric_, pa, pd, pc)) +
-                             odtTriangleEnergy(pd, pb, pc, triangleMetric(metric_, pd, pb, pc));
-        if (after < before * (1 - 1e-12) && mesh_.flip(h)) ++flips;
-    });
-    return flips;
+double Smoother::tryFlip(int h, std::vector<int>& changed) {
+    const int g = mesh_.twin(h);
+    const int a = mesh_.origin(h), b = mesh_.target(h), c = mesh_.origin(HalfEdgeMesh::prev(h)),
+              d = mesh_.origin(HalfEdgeMesh::prev(g));
+    const Point2 &pa = mesh_.position(a), &pb = mesh_.position(b), &pc = mesh_.position(c), &pd = mesh_.position(d);
+    if (!positiveTriangle(pa, pd, pc) || !positiveTriangle(pd, pb, pc)) return 0;
+    const double before = odtTriangleEnergy(pa, pb, pc, triangleMetric(metric_, pa, pb, pc)) +
+                          odtTriangleEnergy(pb, pa, pd, triangleMetric(metric_, pb, pa, pd));
+    const double after = odtTriangleEnergy(pa, pd, pc, triangleMetric(metric_, pa, pd, pc)) +
+                         odtTriangleEnergy(pd, pb, pc, triangleMetric(metric_, pd, pb, pc));
+    if (!(after < before * (1 - 1e-12)) || !mesh_.flip(h)) return 0;
+    changed.insert(changed.end(), {a, b, c, d});
+    return after - before;
 }
 
 bool Smoother::step() {
     if (!initialised_) throw std::logic_error("Smoother::step() before init()");
     if (done_) return false;
     const std::size_t movesBefore = result_.moves;
-    double maxMove = 0;
-    for (int v = 0; v < mesh_.vertexSlots(); ++v)
-        if (mesh_.vertexAlive(v)) maxMove = std::max(maxMove, moveVertex(v));
-    const std::size_t flips = options_.flips ? flipSweep() : 0;
+    const std::size_t slots = std::size_t(mesh_.vertexSlots());
+    active_.resize(slots, 1);  // vertices added since the last sweep are active
+    std::vector<char> next(slots, 0);
+    const auto activate = [&](int v) {
+        next[std::size_t(v)] = 1;
+        mesh_.forEachOutgoing(v, [&](int h) {
+            next[std::size_t(mesh_.target(h))] = 1;
+            next[std::size_t(mesh_.target(HalfEdgeMesh::next(h)))] = 1;
+        });
+    };
+    double maxMove = 0, change = 0;  // change: the ODT energy change of the sweep, summed move by move
+    std::vector<int> moved;          // vertices that moved by more than activeMove
+    for (int v = 0; v < int(slots); ++v) {
+        if (!mesh_.vertexAlive(v) || (options_.activeMove > 0 && !active_[std::size_t(v)])) continue;
+        double de = 0, shortest = 0;
+        const double d = moveVertex(v, de, shortest);
+        change += de;
+        maxMove = std::max(maxMove, d);
+        if (d > options_.activeMove * shortest) moved.push_back(v), activate(v);
+    }
+    std::size_t flips = 0;
+    if (options_.flips) {
+        std::vector<int> changed;
+        const auto visit = [&](int h) {
+            const double de = tryFlip(h, changed);
+            if (de < 0) change += de, ++flips;
+        };
+        if (result_.iterations == 0 || options_.activeMove <= 0) {
+            detail::forEachFlippable(mesh_, visit);
+        } else {
+            detail::EdgesNear near;
+            for (int h : near.collect(mesh_, moved))
+                if (detail::EdgesNear::stillFlippable(mesh_, h)) visit(h);
+        }
+        for (int v : changed) activate(v);
+    }
+    active_ = std::move(next);
     result_.flips += flips;
     result_.lastMaxMove = maxMove;
     const double before = result_.energies.back();
-    const double now = smoothingEnergy(mesh_, metric_, options_.method);
+    const double now = before + (options_.method == SmoothingMethod::Cpt ? 5 : 1) * change;
     result_.energies.push_back(now);
     ++result_.iterations;
     if (result_.moves == movesBefore && flips == 0) {

@@ -176,3 +176,29 @@ TEST(Smoothing, RejectsAnInvalidMesh) {
     std::swap(mesh.triangles[0][1], mesh.triangles[0][2]);  // inverted
     EXPECT_THROW(smoothMesh(mesh, nullptr), core::InputError);
 }
+
+// Local work: after the first sweep only the vertices near a significant move are visited, and
+// the energies are summed move by move: they must equal the energy measured on the mesh, and
+// the result must be as good as visiting every vertex in every sweep.
+TEST(Smoothing, LocalSweepsTrackTheEnergyAndMatchFullSweeps) {
+    const core::MetricField metric = testmesh::constantMetric(Tensor2::fromEigen(1, 4, 0.5));
+    for (const core::MetricField* m : {static_cast<const core::MetricField*>(nullptr), &metric}) {
+        for (SmoothingMethod method : {SmoothingMethod::Odt, SmoothingMethod::Cpt}) {
+            core::TriMesh local = seedMesh(), full = seedMesh();
+            SmoothingOptions o;
+            o.method = method;
+            o.maxIterations = 30;
+            o.relativeTolerance = 0;
+            HalfEdgeMesh he(local);
+            const SmoothingResult r = Smoother(he, m, o).run();
+            expectNonIncreasing(r.energies);
+            EXPECT_NEAR(r.energies.back(), smoothingEnergy(he, m, method), 1e-9 * r.energies.front());
+            local = he.toTriMesh();
+            o.activeMove = 0;
+            const SmoothingResult rf = smoothMesh(full, m, o);
+            const double ql = core::measureQuality(local, m).q.mean, qf = core::measureQuality(full, m).q.mean;
+            EXPECT_GT(ql, qf - 0.005) << toString(method);
+            EXPECT_LE(r.moves + r.rejected, rf.moves + rf.rejected);
+        }
+    }
+}

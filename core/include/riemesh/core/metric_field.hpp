@@ -10,6 +10,7 @@
 #include "riemesh/core/grid.hpp"
 #include "riemesh/core/tensor.hpp"
 
+#include <algorithm>
 #include <string>
 #include <string_view>
 
@@ -50,8 +51,24 @@ public:
     const Tensor2& node(std::size_t idx) const { return t_[idx]; }
 
     /// Bilinear interpolation at a physical point; points outside the node rectangle are
-    /// clamped to it (use geometry().contains() to test).
-    Tensor2 at(const Point2& p) const;
+    /// clamped to it (use geometry().contains() to test). Inline: the optimisation steps and
+    /// the refiner call it in their inner loops.
+    Tensor2 at(const Point2& p) const {
+        const GridGeometry& g = t_.geometry();
+        const double x = std::clamp((p.x() - g.origin.x()) / g.spacing, 0.0, double(g.width - 1));
+        const double y = std::clamp((p.y() - g.origin.y()) / g.spacing, 0.0, double(g.height - 1));
+        const int c0 = std::min(int(x), std::max(g.width - 2, 0));
+        const int r0 = std::min(int(y), std::max(g.height - 2, 0));
+        const int c1 = std::min(c0 + 1, g.width - 1);
+        const int r1 = std::min(r0 + 1, g.height - 1);
+        const double fx = x - c0, fy = y - r0;
+        const Tensor2 &a = t_(r0, c0), &b = t_(r0, c1), &c = t_(r1, c0), &d = t_(r1, c1);
+        const auto mix = [fx, fy](double va, double vb, double vc, double vd) {
+            return (1 - fy) * ((1 - fx) * va + fx * vb) + fy * ((1 - fx) * vc + fx * vd);
+        };
+        return Tensor2(mix(a.m11, b.m11, c.m11, d.m11), mix(a.m12, b.m12, c.m12, d.m12),
+                       mix(a.m22, b.m22, c.m22, d.m22));
+    }
     /// Metric length of the segment pq with the mid-rule of docs/design.md: sqrt(v^T ((M(p)+M(q))/2) v).
     double edgeLength(const Point2& p, const Point2& q) const;
 

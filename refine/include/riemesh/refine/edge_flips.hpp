@@ -37,7 +37,9 @@ FlipCriterion parseFlipCriterion(std::string_view name);
 
 struct FlipOptions {
     FlipCriterion criterion = FlipCriterion::MetricDelaunay;
-    int maxSweeps = 50;                ///< passes over all edges
+    /// Sweeps: the first over every edge, each later one over the edges whose quad a flip of
+    /// the sweep before changed (local work; the criteria depend on the quad alone).
+    int maxSweeps = 50;
     double valenceQualityRatio = 0.7;  ///< Valence: new min q of the pair >= ratio x old min q (in [0, 1])
     TopologyOptions topology;          ///< corner detection (TriMesh overload)
 };

@@ -48,7 +48,12 @@ SmoothingMethod parseSmoothingMethod(std::string_view name);
 
 struct SmoothingOptions {
     SmoothingMethod method = SmoothingMethod::Odt;
-    int maxIterations = 10;  ///< sweeps over all vertices
+    int maxIterations = 10;  ///< sweeps (the first over all vertices, see activeMove)
+    /// Local work: after the first sweep, a vertex is visited only when, in the sweep before, it
+    /// or a neighbour moved by more than this fraction of its shortest edge (Euclidean), or a flip
+    /// changed its star; and the flips are tried only on the edges around the vertices that so
+    /// moved. 0 = every vertex and every edge in every sweep. Unitless.
+    double activeMove = 1e-3;
     /// Converged when a sweep lowers the energy by less than this fraction; 0 = never.
     double relativeTolerance = 1e-7;
     bool slideCurveVertices = true;  ///< let boundary / feature-curve vertices slide along their curve
@@ -63,7 +68,8 @@ struct SmoothingOptions {
 struct SmoothingResult {
     OptimizeStop stop = OptimizeStop::MaxIterations;
     int iterations = 0;  ///< sweeps done
-    /// energies[0] before the first sweep, energies[i] after sweep i (metric area x metric length^2).
+    /// energies[0] before the first sweep, energies[i] after sweep i (metric area x metric length^2;
+    /// energies[0] measured, the later ones by adding up the change of each move and flip).
     std::vector<double> energies;
     std::size_t moves = 0;     ///< accepted vertex moves, all sweeps
     std::size_t rejected = 0;  ///< moves dropped (inversion or energy rise even after backtracking)
@@ -103,9 +109,13 @@ public:
     const SmoothingResult& result() const { return result_; }
 
 private:
-    /// Moves vertex v (guarded); returns the displacement (0 when it did not move).
-    double moveVertex(int v);
-    std::size_t flipSweep();
+    /// Moves vertex v (guarded); returns the displacement (0 when it did not move), its star's
+    /// ODT energy change and the Euclidean length of its shortest edge.
+    double moveVertex(int v, double& energyChange, double& shortestEdge);
+    /// Flips the edge of h when that lowers the ODT energy: returns the (negative) change, 0
+    /// when not flipped; a flip appends the quad's vertices to `changed`.
+    double tryFlip(int h, std::vector<int>& changed);
+    std::vector<char> active_;  ///< per vertex slot: visited in the next sweep
 
     HalfEdgeMesh& mesh_;
     const core::MetricField* metric_;
