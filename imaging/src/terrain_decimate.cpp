@@ -48,16 +48,18 @@ bool TerrainMesher::joinedTo(int w, std::vector<int>& joined) const {
 
 namespace {
 
-/// The sine of the smallest angle of (a, b, c), negative when clockwise, 0 when degenerate.
-double sinSmallestAngle(LatticePoint a, LatticePoint b, LatticePoint c) {
+/// Whether (a, b, c) is counter-clockwise with its smallest angle's sine squared above minSin2.
+bool wellShaped(LatticePoint a, LatticePoint b, LatticePoint c, double minSin2) {
     const double area2 = double(orient(a, b, c));
-    if (area2 <= 0) return area2 < 0 ? -1 : 0;
+    if (area2 <= 0) return false;
     auto len2 = [](LatticePoint p, LatticePoint q) {
         return double(q.x - p.x) * (q.x - p.x) + double(q.y - p.y) * (q.y - p.y);
     };
-    double l[3] = {len2(a, b), len2(b, c), len2(c, a)};
-    std::sort(l, l + 3);
-    return area2 / std::sqrt(l[1] * l[2]);  // the smallest angle lies between the two longest edges
+    const double ab = len2(a, b), bc = len2(b, c), ca = len2(c, a);
+    const double shortest = std::min({ab, bc, ca});
+    // The smallest angle lies between the two longest edges: sin = area2 / sqrt(l1 l2).
+    const double l1l2 = shortest == ab ? bc * ca : shortest == bc ? ab * ca : ab * bc;
+    return area2 * area2 > minSin2 * l1l2;
 }
 
 /// The vertex of T after v (counter-clockwise), i.e. the ring vertex r_k of the fan triangle (v, r_k, r_k+1).
@@ -92,10 +94,9 @@ bool TerrainMesher::tryCollapse(int v, int w, std::vector<int>& ring) {
     const std::size_t s = std::size_t(std::find(r.begin(), r.end(), w) - r.begin());
     if (s == m) return false;
     const std::size_t prev = (s + m - 1) % m, next = (s + 1) % m;
-    const double minSin = std::sin(options_.minAngleDeg * 3.14159265358979323846 / 180);
     for (std::size_t k = next; k != prev; k = (k + 1) % m)
-        if (sinSmallestAngle(verts_[std::size_t(w)].p, verts_[std::size_t(r[k])].p,
-                             verts_[std::size_t(r[(k + 1) % m])].p) <= minSin)
+        if (!wellShaped(verts_[std::size_t(w)].p, verts_[std::size_t(r[k])].p, verts_[std::size_t(r[(k + 1) % m])].p,
+                        minSin2_))
             return false;
     // Cheap necessary tests: the removed vertex's own sample and the worst samples of the old
     // fan, each under the new fan triangle that covers it.
@@ -144,8 +145,69 @@ bool TerrainMesher::tryCollapse(int v, int w, std::vector<int>& ring) {
     return true;
 }
 
+namespace {
+
+/// The Morton (Z-order) code of a lattice point: nearby points get nearby codes.
+std::uint64_t mortonCode(LatticePoint p) {
+    auto spread = [](std::uint64_t x) {  // bit i of x to bit 2 i
+        x &= 0xffffffffULL;
+        x = (x | (x << 16)) & 0x0000ffff0000ffffULL;
+        x = (x | (x << 8)) & 0x00ff00ff00ff00ffULL;
+        x = (x | (x << 4)) & 0x0f0f0f0f0f0f0f0fULL;
+        x = (x | (x << 2)) & 0x3333333333333333ULL;
+        return (x | (x << 1)) & 0x5555555555555555ULL;
+    };
+    return spread(std::uint64_t(p.x)) | (spread(std::uint64_t(p.y)) << 1);
+}
+
+}  // namespace
+
+void TerrainMesher::renumberSpatially() {
+    std::vector<std::pair<std::uint64_t, int>> byCode;  // (Morton code, old index), sorted
+    std::vector<int> vOrder{0, 1, 2, 3}, tOrder;        // the corners stay 0 .. 3
+    for (int v = 4; v < int(verts_.size()); ++v)
+        if (verts_[std::size_t(v)].tri >= 0) byCode.push_back({mortonCode(verts_[std::size_t(v)].p), v});
+    std::sort(byCode.begin(), byCode.end());
+    for (const auto& [code, v] : byCode) vOrder.push_back(v);
+    byCode.clear();
+    for (int t = 0; t < int(tris_.size()); ++t) {
+        const Tri& T = tris_[std::size_t(t)];
+        if (!T.alive) continue;
+        const LatticePoint a = verts_[std::size_t(T.v[0])].p, b = verts_[std::size_t(T.v[1])].p,
+                           c = verts_[std::size_t(T.v[2])].p;
+        byCode.push_back({mortonCode({(a.x + b.x + c.x) / 3, (a.y + b.y + c.y) / 3}), t});
+    }
+    std::sort(byCode.begin(), byCode.end());
+    for (const auto& [code, t] : byCode) tOrder.push_back(t);
+    std::vector<int> vNew(verts_.size(), -1), tNew(tris_.size(), -1);
+    for (std::size_t i = 0; i < vOrder.size(); ++i) vNew[std::size_t(vOrder[i])] = int(i);
+    for (std::size_t i = 0; i < tOrder.size(); ++i) tNew[std::size_t(tOrder[i])] = int(i);
+    std::vector<Vert> verts(vOrder.size());
+    std::vector<Tri> tris(tOrder.size());
+    for (std::size_t i = 0; i < tOrder.size(); ++i) {
+        Tri& T = tris[i] = tris_[std::size_t(tOrder[i])];
+        T.stamp = 0;
+        for (int k = 0; k < 3; ++k) {
+            int& n = T.n[std::size_t(k)];
+            n = n < 0 ? -1 : tNew[std::size_t(n)];
+            int& v = T.v[std::size_t(k)];
+            v = vNew[std::size_t(v)];
+            verts[std::size_t(v)].tri = int(i);
+        }
+    }
+    for (std::size_t i = 0; i < vOrder.size(); ++i) {
+        verts[i].p = verts_[std::size_t(vOrder[i])].p;
+        verts[i].z = verts_[std::size_t(vOrder[i])].z;
+    }
+    verts_ = std::move(verts);
+    tris_ = std::move(tris);
+    heap_ = {};
+}
+
 std::size_t TerrainMesher::decimate() {
-    // A work list in insertion order (coarse vertices first); the ring of a collapsed vertex is visited again.
+    renumberSpatially();
+    // A work list in Morton order of the vertices (memory and space coherent); the ring of a
+    // collapsed vertex is visited again.
     std::vector<int> work;
     std::vector<std::uint8_t> listed(verts_.size(), 0);
     for (int v = 4; v < int(verts_.size()); ++v) work.push_back(v), listed[std::size_t(v)] = 1;  // corners stay

@@ -12,7 +12,10 @@
 namespace riemesh::imaging::detail {
 
 TerrainMesher::TerrainMesher(const HeightField& field, const TerrainOptions& options)
-    : field_(field), options_(options) {
+    : field_(field),
+      options_(options),
+      smallLattice_(field.width <= kInCircle64Extent && field.height <= kInCircle64Extent),
+      minSin2_(std::pow(std::sin(options.minAngleDeg * 3.14159265358979323846 / 180), 2)) {
     const int w = field.width, h = field.height;
     const int c[4] = {0, w - 1, (h - 1) * w + w - 1, (h - 1) * w};
     for (int p : c) addVertex(p);
@@ -143,7 +146,8 @@ bool TerrainMesher::shouldFlip(int t, int u, int j) const {
     const LatticePoint P = verts_[std::size_t(T.v[0])].p, B = verts_[std::size_t(T.v[1])].p,
                        C = verts_[std::size_t(T.v[2])].p,
                        D = verts_[std::size_t(tris_[std::size_t(u)].v[std::size_t(j)])].p;
-    return orient(P, B, D) > 0 && orient(P, D, C) > 0 && inCircle(P, B, C, D);  // convex, and D inside the circle
+    if (orient(P, B, D) <= 0 || orient(P, D, C) <= 0) return false;  // not convex
+    return smallLattice_ ? inCircle<std::int64_t>(P, B, C, D) : inCircle(P, B, C, D);
 }
 
 void TerrainMesher::flip(int t, int u, int j) {

@@ -56,6 +56,8 @@ private:
 
     const HeightField& field_;
     TerrainOptions options_;
+    bool smallLattice_;  ///< the in-circle test is exact in 64 bits (kInCircle64Extent)
+    double minSin2_;     ///< sin^2 of options_.minAngleDeg
     std::vector<Vert> verts_;
     std::vector<Tri> tris_;
     std::vector<int> touched_;
@@ -81,6 +83,9 @@ private:
     /// Collapses vertex v onto its neighbour w when every new triangle keeps the bound.
     bool tryCollapse(int v, int w, std::vector<int>& ring);
     bool ringOf(int v, std::vector<int>& ring) const;
+    /// Renumbers the live vertices (corners first) and triangles in Morton order of their
+    /// positions, for memory locality in the decimation; drops the dead triangles and the heap.
+    void renumberSpatially();
     /// Whether sample (q, h) stays within the bound under the fan (w, r[k], r[k+1]), k = next .. prev - 1.
     bool withinBoundAt(int w, const std::vector<int>& r, std::size_t next, std::size_t prev, LatticePoint q,
                        double h) const;
