@@ -23,6 +23,14 @@ target_link_libraries(riemesh_imaging PUBLIC riemesh::core opencv_core
                       PRIVATE riemesh::refine opencv_imgproc ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:riemesh::warnings>
                               $<BUILD_INTERFACE:riemesh::core_internal>)
 
+# Plain PNGs (8/16-bit grey, RGB, RGBA) are decoded with libpng directly, without the plugin.
+find_package(PNG)
+if(PNG_FOUND)
+  target_sources(riemesh_imaging PRIVATE src/png_read.cpp)
+  target_link_libraries(riemesh_imaging PRIVATE PNG::PNG)
+  target_compile_definitions(riemesh_imaging PRIVATE RIEMESH_HAVE_LIBPNG)
+endif()
+
 # The codecs plugin, loaded with dlopen on the first image read or write. It sits next to the
 # riemesh_imaging library in the build tree and in the install tree; image_io.cpp looks there.
 add_library(riemesh_codecs MODULE codecs/codecs_plugin.cpp)

@@ -1,6 +1,7 @@
 #include "riemesh/imaging/image_io.hpp"
 
 #include "../codecs/codecs_abi.hpp"
+#include "png_read.hpp"
 #include "riemesh/core/atomic_file.hpp"
 #include "riemesh/core/error.hpp"
 
@@ -77,6 +78,9 @@ cv::Mat readImage(const std::string& path) {
     if (bytes.empty()) throw core::InputError(path + ": the file is empty");
     if (bytes.size() > std::size_t(INT_MAX)) throw core::InputError(path + ": the file is too large to decode");
     cv::Mat image;
+#ifdef RIEMESH_HAVE_LIBPNG
+    if (detail::readPlainPng(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), image)) return image;
+#endif
     char err[512] = "";
     if (codecsPlugin().decode(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), &image, err,
                               sizeof err) != 0)

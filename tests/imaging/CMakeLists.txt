@@ -1,5 +1,5 @@
 riemesh_test(imaging_field_picture_test field_picture_test.cpp LIBS riemesh::imaging opencv_imgproc)
-riemesh_test(imaging_image_io_test image_io_test.cpp LIBS riemesh::imaging)
+riemesh_test(imaging_image_io_test image_io_test.cpp LIBS riemesh::imaging opencv_imgcodecs)
 riemesh_test(imaging_image_values_test image_values_test.cpp LIBS riemesh::imaging)
 riemesh_test(imaging_image_quality_test image_quality_test.cpp LIBS riemesh::imaging opencv_imgproc)
 riemesh_test(imaging_pixel_map_test pixel_map_test.cpp LIBS riemesh::imaging)

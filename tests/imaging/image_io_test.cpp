@@ -1,10 +1,14 @@
 #include "riemesh/imaging/image_io.hpp"
 #include "riemesh/core/error.hpp"
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <vector>
 
 #include <unistd.h>
 
@@ -79,5 +83,48 @@ TEST(ImageIO, ClearErrors) {
     const std::string bad = (d / "out.notaformat").string();
     EXPECT_THROW(imaging::writeImage(bad, cv::Mat(2, 2, CV_8UC1, cv::Scalar(0))), core::InputError);
     EXPECT_FALSE(fs::exists(bad));
+    fs::remove_all(d);
+}
+
+// Plain PNGs are decoded with libpng directly, the rest by OpenCV: either way readImage gives
+// what cv::imdecode(IMREAD_UNCHANGED) gives, in type and in every sample. The bundled pictures
+// (8-bit grey, RGB, RGBA, 16-bit grey), each type OpenCV writes, a 1-bit PNG (left to OpenCV)
+// and a PNG cut short (an InputError naming the file, as OpenCV cannot decode it either).
+TEST(ImageIO, PngReadsAsOpenCvDecodesIt) {
+    const fs::path d = tempDir();
+    auto expectAsOpenCv = [](const std::string& p) {
+        std::ifstream in(p, std::ios::binary);
+        const std::vector<uchar> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        const cv::Mat want = cv::imdecode(bytes, cv::IMREAD_UNCHANGED), got = imaging::readImage(p);
+        ASSERT_FALSE(want.empty()) << p;
+        ASSERT_EQ(got.type(), want.type()) << p;
+        ASSERT_EQ(got.size(), want.size()) << p;
+        EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << p;
+    };
+    for (const auto& f : fs::directory_iterator(std::string(RIEMESH_SOURCE_DIR) + "/samples"))
+        if (f.path().extension() == ".png") expectAsOpenCv(f.path().string());
+    for (int type : {CV_8UC1, CV_8UC3, CV_8UC4, CV_16UC1, CV_16UC3, CV_16UC4}) {
+        cv::Mat a(13, 17, type);
+        cv::randu(a, 0, CV_MAT_DEPTH(type) == CV_16U ? 65535 : 255);
+        const std::string p = (d / std::to_string(type)).string() + ".png";
+        cv::imwrite(p, a);
+        expectAsOpenCv(p);
+    }
+    cv::Mat bits(9, 11, CV_8UC1);
+    cv::randu(bits, 0, 2);
+    const std::string bilevel = (d / "bilevel.png").string();
+    cv::imwrite(bilevel, bits * 255, {cv::IMWRITE_PNG_BILEVEL, 1});
+    expectAsOpenCv(bilevel);
+    std::vector<uchar> whole;
+    cv::imencode(".png", cv::Mat(64, 64, CV_16UC1, cv::Scalar(1234)), whole);
+    const std::string cut = (d / "cut.png").string();
+    std::ofstream(cut, std::ios::binary)
+        .write(reinterpret_cast<const char*>(whole.data()), std::streamsize(whole.size() / 2));
+    try {
+        imaging::readImage(cut);
+        FAIL() << "a PNG cut short decoded";
+    } catch (const core::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("cut.png"), std::string::npos);
+    }
     fs::remove_all(d);
 }

@@ -1,5 +1,6 @@
-// The image codecs plugin: loaded only by commands that read or write an image, and a clear
-// error when it cannot be loaded.
+// The image codecs plugin: loaded only by commands that write a picture or read an image other
+// than a plain PNG (those are decoded with libpng directly), and a clear error when it cannot be
+// loaded.
 #include "run_cli.hpp"
 
 #include <gtest/gtest.h>
@@ -35,7 +36,8 @@ std::string loadedObjects(const std::string& args, const std::string& cwd) {
 TEST(CliCodecs, CommandsWithoutImagesDoNotLoadCodecs) {
     const std::string d = scratchDir("cli_codecs");
     for (const char* args : {"--version", "check " RIEMESH_SOURCE_DIR "/samples/key.poly",
-                             "domain " RIEMESH_SOURCE_DIR "/samples/sharp_wedge.poly --min-angle 28 -o w.msh"}) {
+                             "domain " RIEMESH_SOURCE_DIR "/samples/sharp_wedge.poly --min-angle 28 -o w.msh",
+                             "terrain " RIEMESH_SOURCE_DIR "/samples/ridged_512.png --max-error 0.05 -o t.stl"}) {
         const std::string log = loadedObjects(args, d);
         EXPECT_NE(log.find("libopencv_core"), std::string::npos) << args << ": the loader log shows no libraries";
         EXPECT_EQ(log.find("imgcodecs"), std::string::npos) << args << " loaded the image codecs";
@@ -52,16 +54,16 @@ TEST(CliCodecs, CommandsWithoutImagesDoNotLoadCodecs) {
 
 TEST(CliCodecs, MissingPluginIsAClearError) {
     const std::string d = scratchDir("cli_codecs_missing");
-    const auto r = runCli("metric " RIEMESH_SOURCE_DIR "/samples/camera.png -o m.npy", d,
-                          "RIEMESH_CODECS=" + d + "/nowhere/riemesh_codecs.so");
+    const std::string missing = "RIEMESH_CODECS=" + d + "/nowhere/riemesh_codecs.so";
+    const auto r = runCli("metric " RIEMESH_SOURCE_DIR "/samples/camera.png -o m.npy --png m.png", d, missing);
     EXPECT_NE(r.status, 0);
     EXPECT_NE(r.err.find(d + "/nowhere/riemesh_codecs.so"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("RIEMESH_CODECS"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(fs::path(d) / "m.npy"));
-    // Commands without images do not need the plugin at all.
-    EXPECT_EQ(
-        runCli("check " RIEMESH_SOURCE_DIR "/samples/key.poly", d, "RIEMESH_CODECS=" + d + "/nowhere/riemesh_codecs.so")
-            .status,
-        0);
+    EXPECT_FALSE(fs::exists(fs::path(d) / "m.png"));
+    // Commands without pictures to write, on plain PNGs or no images, do not need the plugin at all.
+    EXPECT_EQ(runCli("check " RIEMESH_SOURCE_DIR "/samples/key.poly", d, missing).status, 0);
+    EXPECT_EQ(runCli("metric " RIEMESH_SOURCE_DIR "/samples/camera.png -o m.npy", d, missing).status, 0);
+    EXPECT_TRUE(fs::exists(fs::path(d) / "m.npy"));
     fs::remove_all(d);
 }

@@ -6,7 +6,9 @@
 ///
 /// The codecs live in a plugin, riemesh_codecs.so, loaded on the first read or write from the
 /// directory of the riemesh_imaging library (or from the file named by the environment variable
-/// RIEMESH_CODECS), so programs that never touch an image do not pay for loading them.
+/// RIEMESH_CODECS), so programs that never touch an image do not pay for loading them. Plain
+/// PNGs (8- or 16-bit grey, RGB or RGBA, no palette or transparency chunk) are read with libpng
+/// directly, without the plugin, to the same result.
 /// A plugin that cannot be loaded is a std::runtime_error naming the path tried.
 
 #include <opencv2/core.hpp>
