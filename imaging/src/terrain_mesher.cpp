@@ -9,7 +9,25 @@
 #include <cmath>
 #include <string>
 
+#include <sys/mman.h>
+
 namespace riemesh::imaging::detail {
+
+namespace {
+
+/// Asks the kernel to back the 2 MB-aligned part of [p, p + bytes) with huge pages (a hint).
+void adviseHugePages(void* p, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+    constexpr std::uintptr_t huge = std::uintptr_t(1) << 21;
+    const std::uintptr_t b = (std::uintptr_t(p) + huge - 1) & ~(huge - 1),
+                         e = (std::uintptr_t(p) + bytes) & ~(huge - 1);
+    if (e > b) ::madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);
+#else
+    (void)p, (void)bytes;
+#endif
+}
+
+}  // namespace
 
 TerrainMesher::TerrainMesher(const HeightField& field, const TerrainOptions& options)
     : field_(field),
@@ -17,6 +35,14 @@ TerrainMesher::TerrainMesher(const HeightField& field, const TerrainOptions& opt
       smallLattice_(field.width <= kInCircle64Extent && field.height <= kInCircle64Extent),
       minSin2_(std::pow(std::sin(options.minAngleDeg * 3.14159265358979323846 / 180), 2)) {
     const int w = field.width, h = field.height;
+    // Room for the triangles and vertices of most runs (address space only until used), in huge
+    // pages where the system allows: fewer page faults as the mesh grows and fewer TLB misses
+    // in its random accesses.
+    const std::size_t pixels = std::size_t(w) * std::size_t(h);
+    tris_.reserve(std::max<std::size_t>(pixels / 2, 1024));
+    verts_.reserve(std::max<std::size_t>(pixels / 4, 1024));
+    adviseHugePages(tris_.data(), tris_.capacity() * sizeof(Tri));
+    adviseHugePages(verts_.data(), verts_.capacity() * sizeof(Vert));
     const int c[4] = {0, w - 1, (h - 1) * w + w - 1, (h - 1) * w};
     for (int p : c) addVertex(p);
     // (0,0) (w-1,0) (w-1,h-1) (0,h-1): counter-clockwise in the (col, row) plane.
