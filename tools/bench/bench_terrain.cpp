@@ -7,9 +7,11 @@
 ///   bench_terrain [--benchmark_...]   Google Benchmark run (counters: triangles, vertices, maxError, peakMB,
 ///                                     and for 4096^2 meshGrowthMB: the peak memory meshing adds, in a child)
 ///   bench_terrain --table             markdown table: triangles, ratio and times at 1024^2, and the 4096^2 run
+///   bench_terrain --png N FILE        writes the N x N terrain as a 16-bit PNG (for timing `riemesh terrain`)
 
 #include "bench_memory.hpp"
 
+#include "riemesh/imaging/image_io.hpp"
 #include "riemesh/imaging/terrain.hpp"
 
 #include <benchmark/benchmark.h>
@@ -17,6 +19,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <map>
@@ -96,12 +100,24 @@ int table() {
     return 0;
 }
 
+/// The n x n terrain of the benchmark as a 16-bit grey PNG.
+int writePng(int n, const std::string& path) {
+    const imaging::HeightField& f = terrainOf(n);
+    cv::Mat png(n, n, CV_16UC1);
+    for (int row = 0; row < n; ++row)
+        for (int col = 0; col < n; ++col)
+            png.at<std::uint16_t>(row, col) = std::uint16_t(std::lround(double(f.at(col, row)) * 65535.0));
+    imaging::writeImage(path, png);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     std::vector<char*> rest;
     for (int i = 0; i < argc; ++i) {
         if (std::strcmp(argv[i], "--table") == 0) return table();
+        if (std::strcmp(argv[i], "--png") == 0 && i + 2 < argc) return writePng(std::atoi(argv[i + 1]), argv[i + 2]);
         rest.push_back(argv[i]);
     }
     for (double e : {0.01, 0.003})
