@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <stdexcept>
 #include <vector>
 
@@ -74,7 +73,9 @@ cv::Mat readImage(const std::string& path) {
     if (!std::filesystem::is_regular_file(path, ec)) throw core::InputError(path + ": no such file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw core::InputError(path + ": cannot open for reading");
-    const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<char> bytes(std::size_t(std::filesystem::file_size(path, ec)));  // one read, no regrowth
+    if (ec || !in.read(bytes.data(), std::streamsize(bytes.size())) || in.peek() != std::ifstream::traits_type::eof())
+        throw core::InputError(path + ": cannot read the whole file");
     if (bytes.empty()) throw core::InputError(path + ": the file is empty");
     if (bytes.size() > std::size_t(INT_MAX)) throw core::InputError(path + ": the file is too large to decode");
     cv::Mat image;
