@@ -21,15 +21,21 @@ class ImagingTest(unittest.TestCase):
                 riemesh.read_image(os.path.join(tmp, "nothing.png"))
 
     def test_codecs_loaded_only_for_image_io(self):
-        # A fresh interpreter: importing riemesh maps no image codecs; the first image read does.
-        code = ("import riemesh, sys\n"
+        # A fresh interpreter: importing riemesh maps no image codecs, nor does reading a plain
+        # PNG (libpng directly); the first picture written does.
+        code = ("import riemesh, sys, os\n"
                 "maps = lambda: open('/proc/self/maps').read()\n"
+                "loaded = lambda: 'riemesh_codecs' in maps() and 'imgcodecs' in maps()\n"
                 "before = 'imgcodecs' in maps() or 'riemesh_codecs' in maps()\n"
-                "riemesh.read_image(sys.argv[1])\n"
-                "print(before, 'riemesh_codecs' in maps() and 'imgcodecs' in maps())\n")
+                "img = riemesh.read_image(sys.argv[1])\n"
+                "after_read = loaded()\n"
+                "riemesh.write_image(os.path.join(sys.argv[2], 'copy.png'), img)\n"
+                "print(before, after_read, loaded())\n")
         image = os.path.join(os.environ["RIEMESH_SOURCE_DIR"], "samples", "camera.png")
-        out = subprocess.run([sys.executable, "-c", code, image], capture_output=True, text=True, check=True)
-        self.assertEqual(out.stdout.split(), ["False", "True"])
+        with tempfile.TemporaryDirectory() as d:
+            out = subprocess.run([sys.executable, "-c", code, image, d], capture_output=True, text=True, check=True)
+            self.assertTrue(os.path.exists(os.path.join(d, "copy.png")))
+        self.assertEqual(out.stdout.split(), ["False", "False", "True"])
 
     def test_metric_of_an_edge(self):
         y, x = np.mgrid[0:48, 0:48]
