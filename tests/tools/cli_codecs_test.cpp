@@ -1,5 +1,6 @@
 // OpenCV, the imaging commands module and the image codecs plugin: loaded only by commands that
-// need them, and a clear error when they cannot be loaded.
+// need them (plain PNGs are decoded with libpng directly, without the codecs plugin), and a clear
+// error when they cannot be loaded.
 #include "run_cli.hpp"
 
 #include <gtest/gtest.h>
@@ -42,6 +43,12 @@ TEST(CliCodecs, CommandsWithoutImagesDoNotLoadOpenCv) {
         EXPECT_EQ(log.find("riemesh_cli_imaging"), std::string::npos) << args << " loaded the imaging commands";
         EXPECT_EQ(log.find("riemesh_codecs"), std::string::npos) << args << " loaded the codecs plugin";
     }
+    // An image command reading a plain PNG loads OpenCV core, but not the codecs.
+    const std::string terrain =
+        loadedObjects("terrain " RIEMESH_SOURCE_DIR "/samples/ridged_512.png --max-error 0.05 -o t.stl", d);
+    EXPECT_NE(terrain.find("riemesh_cli_imaging.so"), std::string::npos);
+    EXPECT_EQ(terrain.find("imgcodecs"), std::string::npos) << "terrain on a PNG loaded the image codecs";
+    EXPECT_EQ(terrain.find("riemesh_codecs"), std::string::npos) << "terrain on a PNG loaded the codecs plugin";
     // A command that writes a picture does load them.
     const std::string log =
         loadedObjects("domain " RIEMESH_SOURCE_DIR "/samples/sharp_wedge.poly --min-angle 28 -o w.msh --png w.png", d);
@@ -54,17 +61,17 @@ TEST(CliCodecs, CommandsWithoutImagesDoNotLoadOpenCv) {
 
 TEST(CliCodecs, MissingPluginIsAClearError) {
     const std::string d = scratchDir("cli_codecs_missing");
-    const auto r = runCli("metric " RIEMESH_SOURCE_DIR "/samples/camera.png -o m.npy", d,
-                          "RIEMESH_CODECS=" + d + "/nowhere/riemesh_codecs.so");
+    const std::string missing = "RIEMESH_CODECS=" + d + "/nowhere/riemesh_codecs.so";
+    const auto r = runCli("metric " RIEMESH_SOURCE_DIR "/samples/camera.png -o m.npy --png m.png", d, missing);
     EXPECT_NE(r.status, 0);
     EXPECT_NE(r.err.find(d + "/nowhere/riemesh_codecs.so"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("RIEMESH_CODECS"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(fs::path(d) / "m.npy"));
-    // Commands without images do not need the plugin at all.
-    EXPECT_EQ(
-        runCli("check " RIEMESH_SOURCE_DIR "/samples/key.poly", d, "RIEMESH_CODECS=" + d + "/nowhere/riemesh_codecs.so")
-            .status,
-        0);
+    EXPECT_FALSE(fs::exists(fs::path(d) / "m.png"));
+    // Commands without pictures to write, on plain PNGs or no images, do not need the plugin at all.
+    EXPECT_EQ(runCli("check " RIEMESH_SOURCE_DIR "/samples/key.poly", d, missing).status, 0);
+    EXPECT_EQ(runCli("metric " RIEMESH_SOURCE_DIR "/samples/camera.png -o m.npy", d, missing).status, 0);
+    EXPECT_TRUE(fs::exists(fs::path(d) / "m.npy"));
     fs::remove_all(d);
 }
 
