@@ -15,12 +15,13 @@ add_library(riemesh_imaging SHARED
   src/data_dependent.cpp
   src/planar_delaunay.cpp
   src/image_approximation.cpp
+  src/rmz_range_coder.cpp src/rmz_delaunay.cpp src/rmz_greedy.cpp src/rmz_format.cpp src/rmz_codec.cpp
   src/terrain.cpp src/terrain_mesher.cpp src/terrain_decimate.cpp src/terrain_output.cpp
 )
 riemesh_library(riemesh_imaging imaging)
 # cv::Mat is in the public headers; image codecs are not linked here (see codecs/codecs_plugin.cpp).
 target_link_libraries(riemesh_imaging PUBLIC riemesh::core opencv_core
-                      PRIVATE riemesh::refine opencv_imgproc ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:riemesh::warnings>
+                      PRIVATE riemesh::refine opencv_imgproc ZLIB::ZLIB ${CMAKE_DL_LIBS} $<BUILD_INTERFACE:riemesh::warnings>
                               $<BUILD_INTERFACE:riemesh::core_internal>)
 
 # The codecs plugin, loaded with dlopen on the first image read or write. It sits next to the

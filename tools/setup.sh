@@ -11,7 +11,7 @@ set -euo pipefail
 RIEMESH_PACKAGES_BUILD=(
   cmake make g++ ccache
   libeigen3-dev libboost-dev libcgal-dev libgmp-dev libmpfr-dev
-  libopencv-dev libcli11-dev nlohmann-json3-dev
+  libopencv-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
 )
 # What the tests, the benchmarks and the Python module need on top.
 RIEMESH_PACKAGES_TEST=(

@@ -5,3 +5,8 @@ foreach(name fuzz_poly fuzz_mesh fuzz_npy)
   target_link_libraries(${name} PRIVATE riemesh::core riemesh::warnings)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
+
+# The .rmz decoder (imaging); the target appends a valid CRC-32 to reach the payload decoder.
+add_executable(fuzz_rmz fuzz_rmz.cpp)
+target_link_libraries(fuzz_rmz PRIVATE riemesh::imaging ZLIB::ZLIB riemesh::warnings)
+target_link_options(fuzz_rmz PRIVATE -fsanitize=fuzzer)

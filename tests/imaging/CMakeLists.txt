@@ -13,3 +13,4 @@ riemesh_test(imaging_quality_picture_test quality_picture_test.cpp LIBS riemesh:
 riemesh_test(imaging_terrain_test terrain_test.cpp LIBS riemesh::imaging)
 riemesh_test(imaging_terrain_output_test terrain_output_test.cpp LIBS riemesh::imaging)
 riemesh_test(imaging_terrain_sample_test terrain_sample_test.cpp LIBS riemesh::imaging)
+riemesh_test(imaging_rmz_codec_test rmz_codec_test.cpp LIBS riemesh::imaging ZLIB::ZLIB)

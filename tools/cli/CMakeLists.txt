@@ -17,6 +17,7 @@ add_executable(riemesh
   cmd_domain.cpp
   cmd_sample.cpp
   cmd_terrain.cpp
+  cmd_codec.cpp
   quality_json.cpp
 )
 target_link_libraries(riemesh PRIVATE riemesh::core riemesh::fastmarch riemesh::imaging riemesh::refine CLI11::CLI11 nlohmann_json::nlohmann_json riemesh::warnings)

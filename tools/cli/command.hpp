@@ -89,5 +89,7 @@ void registerOptimize(CLI::App& app, const Context& ctx);
 void registerDomain(CLI::App& app, const Context& ctx);
 void registerSample(CLI::App& app, const Context& ctx);
 void registerTerrain(CLI::App& app, const Context& ctx);
+void registerEncode(CLI::App& app, const Context& ctx);
+void registerDecode(CLI::App& app, const Context& ctx);
 
 }  // namespace riemesh::cli

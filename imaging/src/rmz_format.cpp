@@ -1,0 +1,331 @@
+/// \file rmz_format.cpp
+/// The .rmz container and payload (docs/rmz-format.md): header, lattice occupancy by quadtree
+/// bits, predicted quantised values, CRC-32; the decoder's triangulation and rendering.
+
+#include "rmz_format.hpp"
+
+#include "rmz_range_coder.hpp"
+#include "rmz_raster.hpp"
+
+#include "riemesh/core/error.hpp"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace riemesh::imaging::detail {
+
+namespace {
+
+constexpr std::uint8_t kMagic[3] = {'R', 'M', 'Z'};
+constexpr int kContexts = 6;
+constexpr std::int64_t kMaxValue =
+    4096;  ///< largest |q * step| a decoder accepts  ///< value contexts: bit length of the neighbours' spread, capped
+
+std::uint32_t crcOf(const std::uint8_t* data, std::size_t size) {
+    return std::uint32_t(crc32(crc32(0L, Z_NULL, 0), data, uInt(size)));
+}
+
+void putVarint(std::vector<std::uint8_t>& out, std::uint64_t v) {
+    while (v >= 0x80) {
+        out.push_back(std::uint8_t(v | 0x80));
+        v >>= 7;
+    }
+    out.push_back(std::uint8_t(v));
+}
+
+std::uint64_t morton(LatticePoint p) {
+    std::uint64_t m = 0;
+    for (int b = 0; b < 16; ++b)
+        m |= (std::uint64_t((p.x >> b) & 1) << (2 * b)) | (std::uint64_t((p.y >> b) & 1) << (2 * b + 1));
+    return m;
+}
+
+int levelsFor(int width, int height) {
+    int levels = 0;
+    while ((1 << levels) < std::max(width, height)) ++levels;
+    return levels;
+}
+
+/// Adaptive models of the payload.
+struct Models {
+    std::array<std::array<BitModel, 4>, 17> occupancy;  ///< [log2 child size][occupied earlier siblings, capped at 3]
+    struct Channel {
+        std::array<BitModel, kContexts> zero, sign;
+        std::array<GammaModel, kContexts> magnitude;
+    };
+    std::array<Channel, 2> channel;  ///< grey/luma, chroma
+};
+
+struct Node {
+    int x0, y0, level;  ///< top-left corner, log2 of the side
+};
+
+void encodeOccupancy(RangeEncoder& rc, Models& m, const std::vector<std::uint64_t>& codes, std::size_t lo,
+                     std::size_t hi, Node n, int width, int height) {
+    if (n.level == 0) return;
+    const int h = 1 << (n.level - 1);
+    std::array<std::size_t, 5> cut{};
+    std::array<bool, 4> inside{};
+    int last = -1;
+    for (int c = 0; c < 4; ++c) {
+        const LatticePoint corner{n.x0 + (c & 1) * h, n.y0 + (c >> 1) * h};
+        inside[std::size_t(c)] = corner.x < width && corner.y < height;
+        if (inside[std::size_t(c)]) last = c;
+        cut[std::size_t(c)] = std::size_t(
+            std::lower_bound(codes.begin() + long(lo), codes.begin() + long(hi), morton(corner)) - codes.begin());
+    }
+    cut[4] = hi;
+    int occupied = 0;
+    for (int c = 0; c < 4; ++c) {
+        if (!inside[std::size_t(c)]) continue;
+        const bool full = cut[std::size_t(c + 1)] > cut[std::size_t(c)];
+        if (!(c == last && occupied == 0))
+            rc.encode(m.occupancy[std::size_t(n.level - 1)][std::size_t(std::min(occupied, 3))], full);
+        if (!full) continue;
+        ++occupied;
+        encodeOccupancy(rc, m, codes, cut[std::size_t(c)], cut[std::size_t(c + 1)],
+                        {n.x0 + (c & 1) * h, n.y0 + (c >> 1) * h, n.level - 1}, width, height);
+    }
+}
+
+/// Returns false when more than `limit` points would be produced.
+bool decodeOccupancy(RangeDecoder& rc, Models& m, Node n, int width, int height, std::size_t limit,
+                     std::vector<LatticePoint>& out) {
+    if (n.level == 0) {
+        if (out.size() >= limit) return false;
+        out.push_back({n.x0, n.y0});
+        return true;
+    }
+    const int h = 1 << (n.level - 1);
+    int last = -1;
+    for (int c = 0; c < 4; ++c)
+        if (n.x0 + (c & 1) * h < width && n.y0 + (c >> 1) * h < height) last = c;
+    int occupied = 0;
+    for (int c = 0; c <= last; ++c) {
+        const Node child{n.x0 + (c & 1) * h, n.y0 + (c >> 1) * h, n.level - 1};
+        if (child.x0 >= width || child.y0 >= height) continue;
+        const bool full = (c == last && occupied == 0) ||
+                          rc.decode(m.occupancy[std::size_t(n.level - 1)][std::size_t(std::min(occupied, 3))]) == 1;
+        if (!full) continue;
+        ++occupied;
+        if (!decodeOccupancy(rc, m, child, width, height, limit, out)) return false;
+    }
+    return true;
+}
+
+int bitLength(std::int64_t v) {
+    int n = 0;
+    while (v > 0) ++n, v >>= 1;
+    return n;
+}
+
+/// Prediction and context of value k of vertex i from its decoded (lower-index) neighbours.
+std::pair<std::int64_t, int> predict(const RmzContent& c, const RmzMesh& mesh, std::size_t i, int k) {
+    std::int64_t sum = 0, lo = 0, hi = 0;
+    std::int64_t n = 0;
+    for (int j : mesh.neighbours[i]) {
+        if (std::size_t(j) >= i) break;
+        const std::int64_t q = c.values[std::size_t(j) * std::size_t(c.channels) + std::size_t(k)];
+        lo = n == 0 ? q : std::min(lo, q);
+        hi = n == 0 ? q : std::max(hi, q);
+        sum += q, ++n;
+    }
+    if (n == 0) return {k == 0 ? (128 + c.steps[0] / 2) / c.steps[0] : 0, kContexts - 1};
+    return {floorDiv(2 * sum + n, 2 * n), std::min(bitLength(hi - lo), kContexts - 1)};
+}
+
+void failRmz(const std::string& what, const std::string& problem) { throw core::InputError(what + ": " + problem); }
+
+}  // namespace
+
+std::int64_t dequantised(const RmzContent& c, std::size_t vertex, int k) {
+    const std::int64_t q = c.values[vertex * std::size_t(c.channels) + std::size_t(k)];
+    return (k == 0 ? 0 : 128) + q * c.steps[k == 0 ? 0 : 1];
+}
+
+RmzMesh triangulateRmz(const RmzContent& c) {
+    LatticeDelaunay dt(c.width, c.height);
+    std::vector<int> toContent(c.points.size(), -1);  // Delaunay vertex -> content vertex
+    const std::array<LatticePoint, 4> corners = {
+        LatticePoint{0, 0}, {c.width - 1, 0}, {c.width - 1, c.height - 1}, {0, c.height - 1}};
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+        const LatticePoint p = c.points[i];
+        int v = -1;
+        for (int k = 0; k < 4; ++k)
+            if (p.x == corners[std::size_t(k)].x && p.y == corners[std::size_t(k)].y) v = k;
+        if (v < 0) v = dt.insert(p.x, p.y);
+        if (std::size_t(v) >= toContent.size()) throw std::invalid_argument("rmz: duplicate vertex");
+        toContent[std::size_t(v)] = int(i);
+    }
+    if (std::find(toContent.begin(), toContent.end(), -1) != toContent.end())
+        throw std::invalid_argument("rmz: a corner of the image is not a vertex");
+    RmzMesh mesh;
+    for (const auto& t : dt.triangles())
+        mesh.triangles.push_back(
+            {toContent[std::size_t(t[0])], toContent[std::size_t(t[1])], toContent[std::size_t(t[2])]});
+    const auto adj = dt.adjacency();
+    mesh.neighbours.resize(c.points.size());
+    for (std::size_t v = 0; v < adj.size(); ++v) {
+        auto& n = mesh.neighbours[std::size_t(toContent[v])];
+        for (int u : adj[v]) n.push_back(toContent[std::size_t(u)]);
+        std::sort(n.begin(), n.end());
+    }
+    return mesh;
+}
+
+std::vector<std::uint8_t> writeRmz(const RmzContent& c, const RmzMesh& mesh) {
+    if (c.channels != 1 && c.channels != 3) throw std::invalid_argument("rmz: channels must be 1 or 3");
+    if (c.values.size() != c.points.size() * std::size_t(c.channels)) throw std::invalid_argument("rmz: value count");
+    for (int s : c.steps)
+        if (s < 1 || s > 255) throw std::invalid_argument("rmz: value step out of [1, 255]");
+    std::vector<std::uint8_t> out(kMagic, kMagic + 3);
+    out.push_back(std::uint8_t(kRmzVersion));
+    putVarint(out, std::uint64_t(c.width));
+    putVarint(out, std::uint64_t(c.height));
+    out.push_back(std::uint8_t(c.channels));
+    putVarint(out, c.points.size());
+    out.push_back(std::uint8_t(c.steps[0]));
+    if (c.channels == 3) out.push_back(std::uint8_t(c.steps[1]));
+
+    RangeEncoder rc;
+    auto models = std::make_unique<Models>();
+    std::vector<std::uint64_t> codes;
+    codes.reserve(c.points.size());
+    for (const LatticePoint& p : c.points) codes.push_back(morton(p));
+    std::sort(codes.begin(), codes.end());
+    encodeOccupancy(rc, *models, codes, 0, codes.size(), {0, 0, levelsFor(c.width, c.height)}, c.width, c.height);
+    for (std::size_t i = 0; i < c.points.size(); ++i)
+        for (int k = 0; k < c.channels; ++k) {
+            const auto [pred, ctx] = predict(c, mesh, i, k);
+            const std::int64_t r = c.values[i * std::size_t(c.channels) + std::size_t(k)] - pred;
+            auto& m = models->channel[k == 0 ? 0 : 1];
+            rc.encode(m.zero[std::size_t(ctx)], r == 0);
+            if (r == 0) continue;
+            rc.encode(m.sign[std::size_t(ctx)], r < 0);
+            const std::int64_t mag = r < 0 ? -r : r;
+            if (mag >= (1 << GammaModel::kMaxBits)) throw std::invalid_argument("rmz: value residual too large");
+            encodeGamma(rc, m.magnitude[std::size_t(ctx)], std::uint32_t(mag));
+        }
+    const std::vector<std::uint8_t> payload = rc.finish();
+    out.insert(out.end(), payload.begin(), payload.end());
+    const std::uint32_t crc = crcOf(out.data(), out.size());
+    for (int b = 0; b < 4; ++b) out.push_back(std::uint8_t(crc >> (8 * b)));
+    return out;
+}
+
+RmzContent readRmz(const std::uint8_t* data, std::size_t size, const std::string& what, std::size_t maxPixels,
+                   RmzMesh& mesh) {
+    if (size < 3 || !std::equal(kMagic, kMagic + 3, data)) failRmz(what, "not an .rmz file (no RMZ signature)");
+    if (size < 13) failRmz(what, "truncated .rmz file (" + std::to_string(size) + " bytes)");
+    if (data[3] != kRmzVersion)
+        failRmz(what, "format version " + std::to_string(data[3]) + "; this decoder reads version " +
+                          std::to_string(kRmzVersion));
+    std::uint32_t stored = 0;
+    for (int b = 0; b < 4; ++b) stored |= std::uint32_t(data[size - 4 + std::size_t(b)]) << (8 * b);
+    if (stored != crcOf(data, size - 4)) failRmz(what, "checksum mismatch: the file is damaged or truncated");
+    const std::size_t end = size - 4;
+    std::size_t pos = 4;
+    auto varint = [&](const char* field) {
+        std::uint64_t v = 0;
+        for (int shift = 0;; shift += 7) {
+            if (pos >= end || shift > 35) failRmz(what, std::string("bad header field ") + field);
+            const std::uint8_t b = data[pos++];
+            v |= std::uint64_t(b & 0x7F) << shift;
+            if (!(b & 0x80)) return v;
+        }
+    };
+    auto byte = [&](const char* field) {
+        if (pos >= end) failRmz(what, std::string("header ends before ") + field);
+        return int(data[pos++]);
+    };
+    RmzContent c;
+    const std::uint64_t w = varint("width"), h = varint("height");
+    const std::string dims = std::to_string(w) + " x " + std::to_string(h);
+    if (w < 2 || h < 2) failRmz(what, "declared image size " + dims + " is below 2 x 2 pixels");
+    if (w > 32768 || h > 32768 || w * h > maxPixels)
+        failRmz(what, "declared image size " + dims + " exceeds the decoder's limit (32768 pixels a side, " +
+                          std::to_string(maxPixels) + " pixels)");
+    c.width = int(w), c.height = int(h);
+    c.channels = byte("channels");
+    if (c.channels != 1 && c.channels != 3)
+        failRmz(what, "declared channel count " + std::to_string(c.channels) + " (1 or 3 expected)");
+    const std::uint64_t n = varint("vertex count");
+    if (n < 4 || n > w * h)
+        failRmz(what, "declared vertex count " + std::to_string(n) + " outside [4, " + std::to_string(w * h) + "]");
+    c.steps[0] = byte("value step");
+    c.steps[1] = c.channels == 3 ? byte("chroma step") : c.steps[0];
+    if (c.steps[0] == 0 || c.steps[1] == 0) failRmz(what, "value step 0");
+
+    RangeDecoder rc(data + pos, end - pos);
+    auto models = std::make_unique<Models>();
+    c.points.reserve(std::size_t(n));
+    if (!decodeOccupancy(rc, *models, {0, 0, levelsFor(c.width, c.height)}, c.width, c.height, std::size_t(n),
+                         c.points) ||
+        c.points.size() != n)
+        failRmz(what,
+                "corrupt payload: the lattice occupancy does not hold the declared " + std::to_string(n) + " vertices");
+    std::sort(c.points.begin(), c.points.end(),
+              [](LatticePoint a, LatticePoint b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+    try {
+        mesh = triangulateRmz(c);
+    } catch (const std::invalid_argument&) {
+        failRmz(what, "corrupt payload: the four image corners are not all vertices");
+    }
+    c.values.assign(c.points.size() * std::size_t(c.channels), 0);
+    for (std::size_t i = 0; i < c.points.size(); ++i)
+        for (int k = 0; k < c.channels; ++k) {
+            const auto [pred, ctx] = predict(c, mesh, i, k);
+            auto& m = models->channel[k == 0 ? 0 : 1];
+            std::int64_t q = pred;
+            if (rc.decode(m.zero[std::size_t(ctx)]) == 0) {
+                const bool negative = rc.decode(m.sign[std::size_t(ctx)]) == 1;
+                const std::uint32_t mag = decodeGamma(rc, m.magnitude[std::size_t(ctx)]);
+                if (mag == 0) failRmz(what, "corrupt payload: bad value code at vertex " + std::to_string(i));
+                q += negative ? -std::int64_t(mag) : std::int64_t(mag);
+            }
+            if (q * c.steps[k == 0 ? 0 : 1] < -kMaxValue || q * c.steps[k == 0 ? 0 : 1] > kMaxValue)
+                failRmz(what, "corrupt payload: value out of range at vertex " + std::to_string(i));
+            c.values[i * std::size_t(c.channels) + std::size_t(k)] = std::int32_t(q);
+        }
+    return c;
+}
+
+std::array<std::uint8_t, 3> ycbcrToBgr(std::int64_t y, std::int64_t cb, std::int64_t cr) {
+    cb -= 128, cr -= 128;
+    auto clamp8 = [](std::int64_t v) { return std::uint8_t(std::clamp<std::int64_t>(v, 0, 255)); };
+    const std::int64_t r = y + ((91881 * cr + 32768) >> 16);
+    const std::int64_t g = y + ((-22554 * cb - 46802 * cr + 32768) >> 16);
+    const std::int64_t b = y + ((116130 * cb + 32768) >> 16);
+    return {clamp8(b), clamp8(g), clamp8(r)};
+}
+
+cv::Mat renderRmz(const RmzContent& c, const RmzMesh& mesh) {
+    const int ch = c.channels;
+    std::vector<std::int64_t> v(c.points.size() * std::size_t(ch));
+    for (std::size_t i = 0; i < c.points.size(); ++i)
+        for (int k = 0; k < ch; ++k) v[i * std::size_t(ch) + std::size_t(k)] = dequantised(c, i, k);
+    cv::Mat out(c.height, c.width, ch == 1 ? CV_8UC1 : CV_8UC3);
+    std::uint8_t* px = out.data;
+    for (const auto& t : mesh.triangles) {
+        const std::int64_t* va = &v[std::size_t(t[0]) * std::size_t(ch)];
+        const std::int64_t* vb = &v[std::size_t(t[1]) * std::size_t(ch)];
+        const std::int64_t* vc = &v[std::size_t(t[2]) * std::size_t(ch)];
+        forEachPixelIn(c.points[std::size_t(t[0])], c.points[std::size_t(t[1])], c.points[std::size_t(t[2])], c.width,
+                       [&](std::int64_t p, std::int64_t w0, std::int64_t w1, std::int64_t w2, std::int64_t area) {
+                           if (ch == 1) {
+                               px[p] = std::uint8_t(std::clamp<std::int64_t>(
+                                   roundedValue(w0, w1, w2, area, va[0], vb[0], vc[0]), 0, 255));
+                               return;
+                           }
+                           const auto bgr = ycbcrToBgr(roundedValue(w0, w1, w2, area, va[0], vb[0], vc[0]),
+                                                       roundedValue(w0, w1, w2, area, va[1], vb[1], vc[1]),
+                                                       roundedValue(w0, w1, w2, area, va[2], vb[2], vc[2]));
+                           std::copy(bgr.begin(), bgr.end(), px + 3 * p);
+                       });
+    }
+    return out;
+}
+
+}  // namespace riemesh::imaging::detail

@@ -1,0 +1,59 @@
+/// \file rmz_greedy.cpp
+/// Greedy insertion on the pixel lattice (see rmz_greedy.hpp).
+
+#include "rmz_greedy.hpp"
+
+#include "rmz_raster.hpp"
+
+#include <algorithm>
+
+namespace riemesh::imaging::detail {
+
+GreedyLattice::GreedyLattice(std::vector<std::vector<float>> planes, std::vector<double> weights, int width, int height)
+    : planes_(std::move(planes)), weights_(std::move(weights)), width_(width), dt_(width, height) {
+    for (int t = 0; t < int(dt_.triangles().size()); ++t) rescan(t);
+}
+
+void GreedyLattice::rescan(int t) {
+    if (std::size_t(t) >= version_.size()) version_.resize(std::size_t(t) + 1, 0);
+    const std::uint32_t version = ++version_[std::size_t(t)];
+    const auto& tr = dt_.triangles()[std::size_t(t)];
+    const auto& pts = dt_.points();
+    const LatticePoint a = pts[std::size_t(tr[0])], b = pts[std::size_t(tr[1])], c = pts[std::size_t(tr[2])];
+    const std::int64_t ia = std::int64_t(a.y) * width_ + a.x, ib = std::int64_t(b.y) * width_ + b.x,
+                       ic = std::int64_t(c.y) * width_ + c.x;
+    double score = 0, worst = 0;
+    std::int64_t worstPixel = -1;
+    forEachPixelIn(a, b, c, width_,
+                   [&](std::int64_t p, std::int64_t w0, std::int64_t w1, std::int64_t w2, std::int64_t area) {
+                       const double inv = 1.0 / double(area);
+                       double e2 = 0;
+                       for (std::size_t k = 0; k < planes_.size(); ++k) {
+                           const std::vector<float>& s = planes_[k];
+                           const double f = (double(w0) * s[std::size_t(ia)] + double(w1) * s[std::size_t(ib)] +
+                                             double(w2) * s[std::size_t(ic)]) *
+                                            inv;
+                           const double e = s[std::size_t(p)] - f;
+                           e2 += weights_[k] * e * e;
+                       }
+                       score += e2;
+                       if (e2 > worst) worst = e2, worstPixel = p;
+                   });
+    if (worstPixel >= 0) queue_.push({score, t, version, worstPixel});
+}
+
+void GreedyLattice::run(std::size_t count) {
+    std::vector<int> changed;
+    while (dt_.points().size() < count && !queue_.empty()) {
+        const Candidate c = queue_.top();
+        queue_.pop();
+        if (c.version != version_[std::size_t(c.triangle)]) continue;
+        dt_.insert(int(c.pixel % width_), int(c.pixel / width_));
+        changed = dt_.touched();
+        std::sort(changed.begin(), changed.end());
+        changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+        for (int t : changed) rescan(t);
+    }
+}
+
+}  // namespace riemesh::imaging::detail
