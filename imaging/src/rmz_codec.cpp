@@ -52,10 +52,10 @@ struct Fit {
 };
 
 std::unique_ptr<Fit> fitVertices(const std::vector<LatticePoint>& order, std::size_t n, int width, int height,
-                                 const std::vector<std::vector<float>>& planes) {
+                                 int spacing, const std::vector<std::vector<float>>& planes) {
     auto fit = std::make_unique<Fit>();
     RmzContent& c = fit->content;
-    c.width = width, c.height = height, c.channels = int(planes.size());
+    c.width = width, c.height = height, c.channels = int(planes.size()), c.spacing = spacing;
     c.points.assign(order.begin(), order.begin() + long(n));
     std::sort(c.points.begin(), c.points.end(),
               [](LatticePoint a, LatticePoint b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
@@ -132,18 +132,28 @@ struct Trial {
     cv::Mat picture;
     double psnr = 0;
     std::size_t triangles = 0;
+    int trials = 0;  ///< candidates the search encoded up to this one
 };
 
 class Search {
 public:
-    Search(const ImageValues& image, const RmzEncodeOptions& o)
-        : o_(o), width_(image.width), height_(image.height), planes_(codingPlanes(image)), reference_(toMat8(image)) {
+    Search(const ImageValues& image, const RmzEncodeOptions& o, int spacing)
+        : o_(o),
+          width_(image.width),
+          height_(image.height),
+          spacing_(spacing),
+          planes_(codingPlanes(image)),
+          reference_(toMat8(image)) {
         std::vector<double> weights(planes_.size(), o.chromaWeight);
         weights[0] = 1.0;
-        greedy_ = std::make_unique<detail::GreedyLattice>(planes_, weights, width_, height_);
+        greedy_ = std::make_unique<detail::GreedyLattice>(planes_, weights, width_, height_, spacing);
     }
 
-    std::size_t pixels() const { return std::size_t(width_) * std::size_t(height_); }
+    /// Lattice nodes (the most vertices a file can have).
+    std::size_t pixels() const {
+        return std::size_t(detail::latticeNodes(width_, spacing_)) *
+               std::size_t(detail::latticeNodes(height_, spacing_));
+    }
 
     std::array<int, 2> stepsFor(int step) const {
         return {step, std::clamp(int(std::lround(step * o_.chromaStepFactor)), 1, 255)};
@@ -156,7 +166,7 @@ public:
         auto it = fits_.find(n);
         if (it == fits_.end()) {
             if (fits_.size() > 8) fits_.erase(fits_.begin());
-            it = fits_.emplace(n, fitVertices(greedy_->order(), n, width_, height_, planes_)).first;
+            it = fits_.emplace(n, fitVertices(greedy_->order(), n, width_, height_, spacing_, planes_)).first;
         }
         Fit& fit = *it->second;
         quantise(fit, stepsFor(step));
@@ -227,7 +237,7 @@ public:
 
 private:
     RmzEncodeOptions o_;
-    int width_, height_;
+    int width_, height_, spacing_;
     std::vector<std::vector<float>> planes_;
     cv::Mat reference_;
     std::unique_ptr<detail::GreedyLattice> greedy_;
@@ -236,6 +246,55 @@ private:
 };
 
 constexpr int kSteps[] = {3, 4, 5, 6, 8, 10, 12, 14, 17, 20, 24, 28, 34, 40, 48};
+
+/// The lattice spacing for about `vertices` vertices: a fifth of their mean distance, 1 to 4 pixels
+/// (measured on the bundled images: coarser lattices pay at low rates, where positions dominate).
+int spacingFor(std::size_t pixels, std::size_t vertices) {
+    const double distance = std::sqrt(double(pixels) / double(std::max<std::size_t>(vertices, 4)));
+    return std::clamp(int(std::lround(distance / 5.0)), 1, 4);
+}
+
+/// The best PSNR within `budget` bytes: a coarse scan over the steps, then the neighbours of the best.
+Trial searchBudget(Search& search, std::size_t budget) {
+    Trial best;
+    std::size_t guess = std::max<std::size_t>(16, budget * 8 / 12);
+    std::map<int, double> scores;
+    auto tryStep = [&](int s) {
+        if (scores.count(s)) return;
+        Trial t = search.largestFitting(s, budget, guess);
+        scores[s] = t.bytes.size() <= budget ? t.psnr : -1;
+        if (t.bytes.size() <= budget && t.vertices > 4) guess = t.vertices;
+        if (t.bytes.size() <= budget && (best.bytes.empty() || t.psnr > best.psnr)) best = std::move(t);
+    };
+    for (int s : {6, 10, 17, 28}) tryStep(s);
+    for (int refine = 0; refine < 2 && !best.bytes.empty(); ++refine) {
+        const int at = int(std::find(std::begin(kSteps), std::end(kSteps), best.steps[0]) - std::begin(kSteps));
+        if (at > 0) tryStep(kSteps[at - 1]);
+        if (at + 1 < int(std::size(kSteps))) tryStep(kSteps[at + 1]);
+    }
+    if (best.bytes.empty())
+        throw core::InputError("rmz encoder: a budget of " + std::to_string(budget) +
+                               " bytes is below the smallest file for this image");
+    best.trials = search.trials();
+    return best;
+}
+
+/// The smallest file whose PSNR reaches `target` over a few steps; `reached` = false when none
+/// does (the best PSNR found is returned).
+Trial searchPsnr(Search& search, double target, bool& reached) {
+    Trial best;
+    reached = false;
+    for (int s : {4, 6, 8, 12, 17}) {
+        bool ok = false;
+        Trial t = search.smallestReaching(s, target, ok);
+        if (ok && (!reached || t.bytes.size() < best.bytes.size()))
+            best = std::move(t), reached = true;
+        else if (!ok && !reached && (best.bytes.empty() || t.psnr > best.psnr))
+            best = std::move(t);
+    }
+    best.trials = search.trials();
+    return best;
+}
 
 }  // namespace
 
@@ -252,39 +311,30 @@ RmzEncodeResult encodeRmz(const ImageValues& image, const RmzEncodeOptions& o) {
             "rmz encoder: set exactly one of a byte budget, a PSNR target, or a vertex count with a value step");
     if (o.valueStep < 0 || o.valueStep > 255 || !(o.chromaStepFactor > 0))
         throw core::InputError("rmz encoder: value step must be in [1, 255] and the chroma factor positive");
-    Search search(image, o);
+    const std::size_t pixels = image.pixelCount();
     Trial best;
     bool reached = true;
+    int spacing = o.latticeSpacing;
     if (o.vertices > 0 && o.valueStep > 0) {
+        if (spacing == 0) spacing = spacingFor(pixels, o.vertices);
+        Search search(image, o, spacing);
         best = search.evaluate(o.vertices, o.valueStep);
+        best.trials = search.trials();
     } else if (o.maxBytes > 0) {
-        // Coarse scan over the steps, then their neighbours around the best one.
-        std::size_t guess = std::max<std::size_t>(16, o.maxBytes * 8 / 12);
-        std::map<int, double> scores;
-        auto tryStep = [&](int s) {
-            if (scores.count(s)) return;
-            Trial t = search.largestFitting(s, o.maxBytes, guess);
-            scores[s] = t.bytes.size() <= o.maxBytes ? t.psnr : -1;
-            if (t.bytes.size() <= o.maxBytes && t.vertices > 4) guess = t.vertices;
-            if (t.bytes.size() <= o.maxBytes && (best.bytes.empty() || t.psnr > best.psnr)) best = std::move(t);
-        };
-        for (int s : {6, 10, 17, 28}) tryStep(s);
-        for (int refine = 0; refine < 2; ++refine) {
-            const int at = int(std::find(std::begin(kSteps), std::end(kSteps), best.steps[0]) - std::begin(kSteps));
-            if (at > 0) tryStep(kSteps[at - 1]);
-            if (at + 1 < int(std::size(kSteps))) tryStep(kSteps[at + 1]);
-        }
-        if (best.bytes.empty())
-            throw core::InputError("rmz encoder: a budget of " + std::to_string(o.maxBytes) +
-                                   " bytes is below the smallest file for this image");
+        if (spacing == 0) spacing = spacingFor(pixels, o.maxBytes * 8 / 12);
+        Search search(image, o, spacing);
+        best = searchBudget(search, o.maxBytes);
     } else {
-        for (int s : {4, 6, 8, 12, 17}) {
+        Search search(image, o, spacing == 0 ? 1 : spacing);
+        best = searchPsnr(search, o.targetPsnrDb, reached);
+        const int coarser = spacingFor(pixels, best.vertices);
+        if (spacing == 0 && coarser > 1) {
+            Search again(image, o, coarser);
             bool ok = false;
-            Trial t = search.smallestReaching(s, o.targetPsnrDb, ok);
-            if (ok && (!reached || best.bytes.empty() || t.bytes.size() < best.bytes.size()))
-                best = std::move(t), reached = true;
-            else if (!ok && best.bytes.empty())
-                best = std::move(t), reached = false;
+            Trial t = searchPsnr(again, o.targetPsnrDb, ok);
+            t.trials += best.trials;
+            if ((ok && (!reached || t.bytes.size() < best.bytes.size())) || (!ok && !reached && t.psnr > best.psnr))
+                best = std::move(t), reached = ok;
         }
     }
     RmzEncodeResult r;
@@ -295,7 +345,7 @@ RmzEncodeResult encodeRmz(const ImageValues& image, const RmzEncodeOptions& o) {
     r.triangles = best.triangles;
     r.valueStep = best.steps[0];
     r.chromaStep = image.channels == 3 ? best.steps[1] : 0;
-    r.trials = search.trials();
+    r.trials = best.trials;
     r.targetReached = reached;
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;

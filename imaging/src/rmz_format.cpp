@@ -188,14 +188,22 @@ std::vector<std::uint8_t> writeRmz(const RmzContent& c, const RmzMesh& mesh) {
     putVarint(out, c.points.size());
     out.push_back(std::uint8_t(c.steps[0]));
     if (c.channels == 3) out.push_back(std::uint8_t(c.steps[1]));
+    if (c.spacing < 1 || c.spacing > 64) throw std::invalid_argument("rmz: lattice spacing out of [1, 64]");
+    out.push_back(std::uint8_t(c.spacing));
 
     RangeEncoder rc;
     auto models = std::make_unique<Models>();
     std::vector<std::uint64_t> codes;
     codes.reserve(c.points.size());
-    for (const LatticePoint& p : c.points) codes.push_back(morton(p));
+    const int g = c.spacing, cw = latticeNodes(c.width, g), chh = latticeNodes(c.height, g);
+    for (const LatticePoint& p : c.points) {
+        const LatticePoint q{p.x == c.width - 1 ? cw - 1 : p.x / g, p.y == c.height - 1 ? chh - 1 : p.y / g};
+        if (latticeCoordinate(q.x, c.width, g) != p.x || latticeCoordinate(q.y, c.height, g) != p.y)
+            throw std::invalid_argument("rmz: vertex off the lattice of the spacing");
+        codes.push_back(morton(q));
+    }
     std::sort(codes.begin(), codes.end());
-    encodeOccupancy(rc, *models, codes, 0, codes.size(), {0, 0, levelsFor(c.width, c.height)}, c.width, c.height);
+    encodeOccupancy(rc, *models, codes, 0, codes.size(), {0, 0, levelsFor(cw, chh)}, cw, chh);
     for (std::size_t i = 0; i < c.points.size(); ++i)
         for (int k = 0; k < c.channels; ++k) {
             const auto [pred, ctx] = predict(c, mesh, i, k);
@@ -218,7 +226,7 @@ std::vector<std::uint8_t> writeRmz(const RmzContent& c, const RmzMesh& mesh) {
 RmzContent readRmz(const std::uint8_t* data, std::size_t size, const std::string& what, std::size_t maxPixels,
                    RmzMesh& mesh) {
     if (size < 3 || !std::equal(kMagic, kMagic + 3, data)) failRmz(what, "not an .rmz file (no RMZ signature)");
-    if (size < 13) failRmz(what, "truncated .rmz file (" + std::to_string(size) + " bytes)");
+    if (size < 14) failRmz(what, "truncated .rmz file (" + std::to_string(size) + " bytes)");
     if (data[3] != kRmzVersion)
         failRmz(what, "format version " + std::to_string(data[3]) + "; this decoder reads version " +
                           std::to_string(kRmzVersion));
@@ -257,15 +265,23 @@ RmzContent readRmz(const std::uint8_t* data, std::size_t size, const std::string
     c.steps[0] = byte("value step");
     c.steps[1] = c.channels == 3 ? byte("chroma step") : c.steps[0];
     if (c.steps[0] == 0 || c.steps[1] == 0) failRmz(what, "value step 0");
+    c.spacing = byte("lattice spacing");
+    if (c.spacing < 1 || c.spacing > 64)
+        failRmz(what, "declared lattice spacing " + std::to_string(c.spacing) + " outside [1, 64]");
+    const int cw = latticeNodes(c.width, c.spacing), chh = latticeNodes(c.height, c.spacing);
+    if (n > std::uint64_t(cw) * std::uint64_t(chh))
+        failRmz(what, "declared vertex count " + std::to_string(n) + " exceeds the " + std::to_string(cw * chh) +
+                          " lattice nodes");
 
     RangeDecoder rc(data + pos, end - pos);
     auto models = std::make_unique<Models>();
     c.points.reserve(std::size_t(n));
-    if (!decodeOccupancy(rc, *models, {0, 0, levelsFor(c.width, c.height)}, c.width, c.height, std::size_t(n),
-                         c.points) ||
+    if (!decodeOccupancy(rc, *models, {0, 0, levelsFor(cw, chh)}, cw, chh, std::size_t(n), c.points) ||
         c.points.size() != n)
         failRmz(what,
                 "corrupt payload: the lattice occupancy does not hold the declared " + std::to_string(n) + " vertices");
+    for (LatticePoint& p : c.points)
+        p = {latticeCoordinate(p.x, c.width, c.spacing), latticeCoordinate(p.y, c.height, c.spacing)};
     std::sort(c.points.begin(), c.points.end(),
               [](LatticePoint a, LatticePoint b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
     try {

@@ -21,8 +21,9 @@ constexpr int kRmzVersion = 1;
 /// What an .rmz file holds.
 struct RmzContent {
     int width = 0, height = 0;
-    int channels = 1;                  ///< 1 (grey) or 3 (Y, Cb, Cr coded; B, G, R rendered)
-    std::array<int, 2> steps{8, 8};    ///< value steps: grey or luma, and chroma (colour only), in [1, 255]
+    int channels = 1;                ///< 1 (grey) or 3 (Y, Cb, Cr coded; B, G, R rendered)
+    std::array<int, 2> steps{8, 8};  ///< value steps: grey or luma, and chroma (colour only), in [1, 255]
+    int spacing = 1;                 ///< vertex lattice spacing g, pixels: x in {0, g, 2g, ...} or width-1 (same for y)
     std::vector<LatticePoint> points;  ///< raster order (y, then x), distinct, the four corners included
     std::vector<std::int32_t> values;  ///< quantised values, vertex-major, `channels` per vertex
 };
@@ -32,6 +33,11 @@ struct RmzMesh {
     std::vector<std::array<int, 3>> triangles;  ///< counter-clockwise
     std::vector<std::vector<int>> neighbours;   ///< adjacent vertices, sorted
 };
+
+/// Nodes of the vertex lattice along a side of n pixels with spacing g: 0, g, 2g, ... and n - 1.
+inline int latticeNodes(int n, int g) { return (n - 1 + g - 1) / g + 1; }
+/// The pixel coordinate of lattice node i.
+inline int latticeCoordinate(int i, int n, int g) { return i * g < n - 1 ? i * g : n - 1; }
 
 /// The Delaunay triangulation the format defines (rmz_delaunay.hpp).
 RmzMesh triangulateRmz(const RmzContent& content);

@@ -3,14 +3,25 @@
 
 #include "rmz_greedy.hpp"
 
+#include "rmz_format.hpp"
 #include "rmz_raster.hpp"
 
 #include <algorithm>
 
 namespace riemesh::imaging::detail {
 
-GreedyLattice::GreedyLattice(std::vector<std::vector<float>> planes, std::vector<double> weights, int width, int height)
-    : planes_(std::move(planes)), weights_(std::move(weights)), width_(width), dt_(width, height) {
+GreedyLattice::GreedyLattice(std::vector<std::vector<float>> planes, std::vector<double> weights, int width, int height,
+                             int spacing)
+    : planes_(std::move(planes)),
+      weights_(std::move(weights)),
+      width_(width),
+      node_(std::size_t(width) * std::size_t(height), 0),
+      dt_(width, height) {
+    auto onLattice = [spacing](int v, int n) { return v % spacing == 0 || v == n - 1; };
+    for (int y = 0; y < height; ++y)
+        if (onLattice(y, height))
+            for (int x = 0; x < width; ++x)
+                node_[std::size_t(y) * std::size_t(width) + std::size_t(x)] = onLattice(x, width);
     for (int t = 0; t < int(dt_.triangles().size()); ++t) rescan(t);
 }
 
@@ -37,7 +48,7 @@ void GreedyLattice::rescan(int t) {
                            e2 += weights_[k] * e * e;
                        }
                        score += e2;
-                       if (e2 > worst) worst = e2, worstPixel = p;
+                       if (e2 > worst && node_[std::size_t(p)]) worst = e2, worstPixel = p;
                    });
     if (worstPixel >= 0) queue_.push({score, t, version, worstPixel});
 }

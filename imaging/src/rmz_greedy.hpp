@@ -17,8 +17,10 @@ namespace riemesh::imaging::detail {
 class GreedyLattice {
 public:
     /// `planes[k]` holds channel k (width * height values, row-major), weighted by weights[k]
-    /// in the squared error.
-    GreedyLattice(std::vector<std::vector<float>> planes, std::vector<double> weights, int width, int height);
+    /// in the squared error; vertices are chosen among the nodes of the lattice of spacing
+    /// `spacing` (rmz_format.hpp).
+    GreedyLattice(std::vector<std::vector<float>> planes, std::vector<double> weights, int width, int height,
+                  int spacing);
 
     /// Inserts vertices until there are `count` (or no pixel has an error left).
     void run(std::size_t count);
@@ -38,6 +40,7 @@ private:
     std::vector<std::vector<float>> planes_;
     std::vector<double> weights_;
     int width_;
+    std::vector<char> node_;  ///< per pixel: is it a lattice node
     LatticeDelaunay dt_;
     std::vector<std::uint32_t> version_;
     std::priority_queue<Candidate> queue_;

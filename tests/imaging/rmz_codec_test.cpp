@@ -162,7 +162,7 @@ TEST(RmzCodec, DamagedFilesAreRefusedWithOneClearError) {
     ASSERT_NO_THROW(decodeRmz(good));
     for (std::size_t len : {std::size_t(0), std::size_t(2), std::size_t(8), good.size() / 2, good.size() - 1})
         expectRefused({good.begin(), good.begin() + long(len)}, len < 3    ? "not an .rmz file"
-                                                                : len < 13 ? "truncated"
+                                                                : len < 14 ? "truncated"
                                                                            : "checksum");
     for (std::size_t bit = 4 * 8; bit < good.size() * 8; bit += 13) {
         std::vector<std::uint8_t> b = good;

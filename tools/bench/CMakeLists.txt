@@ -13,3 +13,6 @@ target_link_libraries(bench_domain PRIVATE riemesh::refine benchmark::benchmark 
 target_compile_definitions(bench_domain PRIVATE RIEMESH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(bench_terrain bench_terrain.cpp)
 target_link_libraries(bench_terrain PRIVATE riemesh::imaging benchmark::benchmark riemesh::warnings)
+# Rate-distortion table of the .rmz codec against OpenCV's JPEG, WebP and JPEG 2000 encoders.
+add_executable(bench_codec bench_codec.cpp)
+target_link_libraries(bench_codec PRIVATE riemesh::imaging opencv_imgcodecs opencv_imgproc riemesh::warnings)

@@ -31,7 +31,8 @@ namespace {
 struct EncodeArgs {
     std::string input, output, report, png;
     double bpp = 0, psnr = 0;
-    std::size_t bytes = 0;
+    std::size_t bytes = 0, vertices = 0;
+    int step = 0, spacing = 0;
     bool quiet = false;
 };
 
@@ -55,8 +56,9 @@ void runEncode(const EncodeArgs& a, const Context& ctx) {
     requireExtension("encode", a.output, ".rmz", "-o");
     requireExtension("encode", a.report, ".json", "--report");
     requireExtension("encode", a.png, ".png", "--png");
-    if (int(a.bpp > 0) + int(a.bytes > 0) + int(a.psnr > 0) != 1)
-        throw UsageError("encode: give exactly one of --bpp, --bytes and --psnr");
+    if (int(a.bpp > 0) + int(a.bytes > 0) + int(a.psnr > 0) + int(a.vertices > 0 || a.step > 0) != 1 ||
+        (a.vertices > 0) != (a.step > 0))
+        throw UsageError("encode: give exactly one of --bpp, --bytes, --psnr, or --vertices with --step");
     const ImageInput in = readImageInput(a.input, ctx);
     const imaging::ImageValues& values = in.values;
     imaging::RmzEncodeOptions o;
@@ -65,6 +67,9 @@ void runEncode(const EncodeArgs& a, const Context& ctx) {
     if (a.bpp > 0 && o.maxBytes == 0)
         throw core::InputError(a.input + ": --bpp " + std::to_string(a.bpp) + " allows 0 bytes");
     o.targetPsnrDb = a.psnr;
+    o.vertices = a.vertices;
+    o.valueStep = a.step;
+    o.latticeSpacing = a.spacing;
     imaging::RmzEncodeResult r;
     {
         Stage s(ctx, "encode");
@@ -133,6 +138,11 @@ void registerEncode(CLI::App& app, const Context& ctx) {
     cmd->add_option("--bpp", a->bpp, "budget in bits per pixel, the whole file counted")->check(CLI::PositiveNumber);
     cmd->add_option("--bytes", a->bytes, "budget in bytes, the whole file counted")->check(CLI::PositiveNumber);
     cmd->add_option("--psnr", a->psnr, "the smallest file whose PSNR reaches this, dB")->check(CLI::Range(1.0, 99.0));
+    cmd->add_option("-n,--vertices", a->vertices, "fixed vertex count (with --step: no search)")
+        ->check(CLI::Range(std::size_t(4), std::size_t(1) << 30));
+    cmd->add_option("--step", a->step, "fixed value step, grey levels (with --vertices)")->check(CLI::Range(1, 255));
+    cmd->add_option("--spacing", a->spacing, "lattice spacing of the vertices, pixels (default: chosen)")
+        ->check(CLI::Range(1, 64));
     cmd->add_option("--report", a->report, "JSON report: bytes, bpp, PSNR, vertices, time");
     cmd->add_option("--png", a->png, "PNG of the decoded image");
     cmd->add_flag("-q,--quiet", a->quiet, "no summary line");

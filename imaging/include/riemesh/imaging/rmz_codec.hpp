@@ -35,6 +35,8 @@ struct RmzEncodeOptions {
     std::size_t vertices = 0;
     /// Fixed value step for grey or luma, grey levels in [1, 255]; 0 = searched.
     int valueStep = 0;
+    /// Spacing of the lattice the vertices sit on, pixels (1 = every pixel; 0 = chosen by the encoder).
+    int latticeSpacing = 0;
     /// Chroma step relative to the luma step (colour images), unitless.
     double chromaStepFactor = 2.0;
     /// Weight of the chroma errors against the luma error when the vertices are chosen, unitless.
