@@ -351,6 +351,18 @@ RmzEncodeResult encodeRmz(const ImageValues& image, const RmzEncodeOptions& o) {
     return r;
 }
 
+ImageValues greyIfNeutral(const ImageValues& image) {
+    if (image.channels != 3) return image;
+    const std::size_t n = image.pixelCount();
+    for (std::size_t i = 0; i < n; ++i)
+        if (image.data[3 * i] != image.data[3 * i + 1] || image.data[3 * i] != image.data[3 * i + 2]) return image;
+    ImageValues grey;
+    grey.width = image.width, grey.height = image.height, grey.channels = 1;
+    grey.data.resize(n);
+    for (std::size_t i = 0; i < n; ++i) grey.data[i] = image.data[3 * i];
+    return grey;
+}
+
 RmzDecodeResult decodeRmz(const std::uint8_t* data, std::size_t size, const RmzDecodeOptions& options) {
     RmzMesh mesh;
     const RmzContent c = detail::readRmz(data, size, options.what, options.maxPixels, mesh);

@@ -48,7 +48,9 @@ void GreedyLattice::rescan(int t) {
                            e2 += weights_[k] * e * e;
                        }
                        score += e2;
-                       if (e2 > worst && node_[std::size_t(p)]) worst = e2, worstPixel = p;
+                       // Vertices (two weights 0) are never candidates; their error is rounding noise.
+                       const bool vertex = int(w0 == 0) + int(w1 == 0) + int(w2 == 0) >= 2;
+                       if (e2 > worst && e2 > 1e-9 && !vertex && node_[std::size_t(p)]) worst = e2, worstPixel = p;
                    });
     if (worstPixel >= 0) queue_.push({score, t, version, worstPixel});
 }

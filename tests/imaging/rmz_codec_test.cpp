@@ -93,6 +93,26 @@ TEST(RmzCodec, EveryFileFitsItsBudget) {
     EXPECT_THROW(encodeRmz(grey, tiny), core::InputError);
 }
 
+TEST(RmzCodec, FlatAndTwoLevelImagesOnCoarseLattices) {
+    // Flat regions give candidates of zero error (up to rounding): none may be a vertex already.
+    const ImageValues flat = test::makeImage(50, 40, 1, [](int, int, int) { return 77.0; });
+    const ImageValues binary = test::makeImage(
+        50, 40, 1, [](int r, int c, int) { return (r - 20) * (r - 20) + (c - 25) * (c - 25) < 150 ? 255.0 : 0.0; });
+    for (const ImageValues* im : {&flat, &binary})
+        for (int spacing : {1, 3}) {
+            RmzEncodeOptions o;
+            o.maxBytes = 150, o.latticeSpacing = spacing;
+            const RmzEncodeResult r = encodeRmz(*im, o);
+            EXPECT_LE(r.bytes.size(), 150u);
+            EXPECT_TRUE(equalPictures(decodeRmz(r.bytes).image, r.reconstruction));
+            EXPECT_GT(r.psnr, im == &flat ? 38.0 : 15.0);  // flat: off by at most half a step
+            for (const core::Point2& p : decodeRmz(r.bytes).mesh.vertices) {
+                EXPECT_TRUE(int(p.x()) % spacing == 0 || p.x() == 49);
+                EXPECT_TRUE(int(p.y()) % spacing == 0 || p.y() == 39);
+            }
+        }
+}
+
 TEST(RmzCodec, APsnrTargetGivesTheSmallestFileFound) {
     const ImageValues im = testImage(80, 64);
     RmzEncodeOptions o;

@@ -201,6 +201,10 @@ int main(int argc, char** argv) {
             return 1;
         }
         if (im.channels() == 4) cv::cvtColor(im, im, cv::COLOR_BGRA2BGR);
+        if (im.channels() == 3) {  // grey pictures stored as colour are measured as grey
+            const imaging::ImageValues grey = imaging::greyIfNeutral(imaging::toImageValues(im));
+            if (grey.channels == 1) im = imaging::toMat8(grey);
+        }
         const std::string name = std::filesystem::path(path).stem().string() + (im.channels() == 3 ? " (colour)" : "");
         std::vector<Row> rows;
         for (double bpp : rates) {

@@ -60,7 +60,7 @@ void runEncode(const EncodeArgs& a, const Context& ctx) {
         (a.vertices > 0) != (a.step > 0))
         throw UsageError("encode: give exactly one of --bpp, --bytes, --psnr, or --vertices with --step");
     const ImageInput in = readImageInput(a.input, ctx);
-    const imaging::ImageValues& values = in.values;
+    const imaging::ImageValues values = imaging::greyIfNeutral(in.values);
     imaging::RmzEncodeOptions o;
     const double pixels = double(values.width) * double(values.height);
     o.maxBytes = a.bytes > 0 ? a.bytes : std::size_t(a.bpp * pixels / 8.0);

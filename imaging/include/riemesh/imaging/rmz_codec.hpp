@@ -62,6 +62,10 @@ struct RmzEncodeResult {
 /// (the four corners alone).
 RmzEncodeResult encodeRmz(const ImageValues& image, const RmzEncodeOptions& options);
 
+/// `image` itself, or for a colour image whose three channels are equal at every pixel, its grey
+/// version (such images are coded as grey: the chroma would cost bits and carry nothing).
+ImageValues greyIfNeutral(const ImageValues& image);
+
 struct RmzDecodeOptions {
     std::size_t maxPixels = std::size_t(1) << 26;  ///< largest declared image size accepted, pixels
     std::string what = "rmz";                      ///< name of the input in error messages (e.g. the file)
