@@ -14,6 +14,8 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -146,7 +148,13 @@ public:
           reference_(toMat8(image)) {
         std::vector<double> weights(planes_.size(), o.chromaWeight);
         weights[0] = 1.0;
-        greedy_ = std::make_unique<detail::GreedyLattice>(planes_, weights, width_, height_, spacing);
+        std::vector<std::vector<float>> selection = planes_;
+        if (o.selectionBlurPx > 0 && spacing > 1)
+            for (auto& plane : selection) {
+                cv::Mat m(height_, width_, CV_32F, plane.data());
+                cv::GaussianBlur(m, m, cv::Size(0, 0), o.selectionBlurPx);
+            }
+        greedy_ = std::make_unique<detail::GreedyLattice>(selection, weights, width_, height_, spacing);
     }
 
     /// Lattice nodes (the most vertices a file can have).

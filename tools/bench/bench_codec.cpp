@@ -108,7 +108,9 @@ void drawPanel(cv::Mat& canvas, cv::Rect box, const std::string& title, const st
     };
     cv::rectangle(canvas, plot, {0, 0, 0});
     cv::putText(canvas, title, {box.x + 40, box.y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
-    for (double y = lo; y <= hi; y += 2) {
+    const double tick = hi - lo <= 16 ? 2 : hi - lo <= 40 ? 5 : 10;
+    lo = std::floor(lo / tick) * tick;
+    for (double y = lo; y <= hi; y += tick) {
         cv::putText(canvas, std::to_string(int(y)), at(0, y) + cv::Point(-30, 4), cv::FONT_HERSHEY_SIMPLEX, 0.35,
                     {0, 0, 0});
         cv::line(canvas, at(0, y), at(0, y) + cv::Point(4, 0), {0, 0, 0});
@@ -165,6 +167,7 @@ void writeSide(const std::string& path, const cv::Mat& original, const Row& r) {
     }
     cv::Mat out;
     cv::hconcat(tiles, out);
+    if (original.channels() == 1) cv::cvtColor(out, out, cv::COLOR_BGR2GRAY);  // a third of the file
     cv::imwrite(path, out);
 }
 

@@ -6,7 +6,7 @@
 /// and channel; the decoder rebuilds the Delaunay triangulation of the vertices with exact integer
 /// predicates and a fixed rule for co-circular points, and renders the piecewise-linear function
 /// with integer arithmetic, so every machine decodes the same pixels. The encoder chooses the
-/// vertices by greedy insertion (the triangle of largest squared error gets a vertex at its worst
+/// vertices by greedy insertion on a lightly blurred copy (the triangle of largest squared error gets a vertex at its worst
 /// pixel, the triangulation kept Delaunay), takes the first N of them, fits the values by least
 /// squares over all pixels on the triangulation the decoder will build, quantises them (then
 /// corrects each quantised value given its neighbours), and codes positions (quadtree occupancy
@@ -39,6 +39,10 @@ struct RmzEncodeOptions {
     int latticeSpacing = 0;
     /// Chroma step relative to the luma step (colour images), unitless.
     double chromaStepFactor = 2.0;
+    /// Gaussian blur of the image the vertices are chosen on (not of the one the values are fitted
+    /// to), pixels; 0 = none. Applied on lattices of spacing >= 2 (low rates), where it keeps
+    /// single noisy pixels from attracting the few vertices; at higher rates it costs PSNR.
+    double selectionBlurPx = 0.6;
     /// Weight of the chroma errors against the luma error when the vertices are chosen, unitless.
     double chromaWeight = 0.5;
 };
