@@ -61,6 +61,9 @@ void runEncode(const EncodeArgs& a, const Context& ctx) {
         throw UsageError("encode: give exactly one of --bpp, --bytes, --psnr, or --vertices with --step");
     const ImageInput in = readImageInput(a.input, ctx);
     const imaging::ImageValues values = imaging::greyIfNeutral(in.values);
+    if (values.width < 2 || values.height < 2 || values.width > 32768 || values.height > 32768)
+        throw core::InputError(a.input + ": the image is " + std::to_string(values.width) + " x " +
+                               std::to_string(values.height) + " pixels; .rmz takes 2 to 32768 a side");
     imaging::RmzEncodeOptions o;
     const double pixels = double(values.width) * double(values.height);
     o.maxBytes = a.bytes > 0 ? a.bytes : std::size_t(a.bpp * pixels / 8.0);
