@@ -42,6 +42,7 @@ add_library(riemesh_cli_imaging MODULE
   cmd_metric.cpp
   cmd_image.cpp
   cmd_terrain.cpp
+  cmd_codec.cpp
 )
 set_target_properties(riemesh_cli_imaging PROPERTIES PREFIX "" OUTPUT_NAME riemesh_cli_imaging
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}

@@ -21,6 +21,8 @@ void registerCommands(CLI::App& app, const Context& ctx) {
     registerMetric(app, ctx);
     registerImage(app, ctx);
     registerTerrain(app, ctx);
+    registerEncode(app, ctx);
+    registerDecode(app, ctx);
 }
 
 PictureWriter renderFieldPicture(const core::Grid2<double>& field, const core::Grid2<std::int32_t>* labels,

@@ -5,7 +5,7 @@
 ///
 /// The `riemesh` executable holds the commands on meshes, domains and grid metrics. The
 /// imaging half, the module riemesh_cli_imaging.so, holds the commands on images (`image`,
-/// `metric`, `terrain`) and draws the pictures the other commands write with --png. The
+/// `metric`, `terrain`, `encode`, `decode`) and draws the pictures the other commands write with --png. The
 /// executable loads it with dlopen when one of those commands runs, when a picture is asked
 /// for, or when the full command list is printed. Both halves are built from the same tree;
 /// the module's kImagingPluginAbi string is compared before use, so a module from another build
@@ -31,7 +31,7 @@ using PictureWriter = std::function<void(const std::string& path)>;
 /// What the imaging module provides, as plain function pointers.
 struct ImagingPlugin {
     const char* abi = nullptr;  ///< kImagingPluginAbi of the module's build
-    /// Registers `image`, `metric` and `terrain` on the top-level app.
+    /// Registers `image`, `metric`, `terrain`, `encode` and `decode` on the top-level app.
     void (*registerCommands)(CLI::App& app, const Context& ctx) = nullptr;
     /// Renders a field picture (imaging::renderField).
     PictureWriter (*fieldPicture)(const core::Grid2<double>& field, const core::Grid2<std::int32_t>* labels,
