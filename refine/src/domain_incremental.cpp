@@ -34,6 +34,11 @@ void meshDomainIncrementally(const core::Domain& domain, const core::MetricField
     o.faceMaxArea = bounds.faceMaxArea;
     o.maxPoints = bounds.maxPoints;
     o.smallAngleDeg = bounds.boundary.smallAngleDeg;
+    if (options.progress)
+        o.progress = [&](std::size_t points, std::size_t triangles) {
+            options.progress({"refinement", 1, points, triangles,
+                              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
+        };
     IncrementalRefinementResult r = refineIncrementally(domain, o);
     if (r.stop == RefinementStop::PointBudget)
         throw core::InputError("refinement reached the point budget of " + std::to_string(o.maxPoints) +

@@ -456,10 +456,15 @@ void Refiner::refineTriangle(const BadEntry& e, FH f) {
 IncrementalRefinementResult Refiner::run() {
     triangulateInput();
     RefinementStop stop = RefinementStop::QualityReached;
+    std::size_t nextProgress = std::max<std::size_t>(opt_.progressEvery, 1);
     while (true) {
         if (points_.size() >= opt_.maxPoints) {
             stop = RefinementStop::PointBudget;
             break;
+        }
+        if (opt_.progress && points_.size() >= nextProgress) {
+            opt_.progress(points_.size(), cdt_.number_of_faces());
+            nextProgress = points_.size() + std::max<std::size_t>(opt_.progressEvery, 1);
         }
         if (!splits_.empty()) {
             const SplitEntry e = splits_.back();

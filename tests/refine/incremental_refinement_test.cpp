@@ -250,3 +250,24 @@ TEST(IncrementalRefinement, BadOptionsAndTheBudget) {
     o.maxPoints = 500;
     EXPECT_EQ(refine::refineIncrementally(dom, o).stop, refine::RefinementStop::PointBudget);
 }
+
+TEST(IncrementalRefinement, ProgressComesEveryFewPointsWithGrowingCounts) {
+    const Domain dom = load("letter_a.poly");
+    refine::IncrementalRefinementOptions o;
+    o.maxRadiusEdge = refine::radiusEdgeForMinAngle(28);
+    o.maxCircumradius = 0.02;
+    o.progressEvery = 500;
+    std::vector<std::size_t> points, triangles;
+    o.progress = [&](std::size_t p, std::size_t t) {
+        points.push_back(p);
+        triangles.push_back(t);
+    };
+    const auto r = refine::refineIncrementally(dom, o);
+    ASSERT_GE(points.size(), 2u) << r.points.size() << " points";
+    EXPECT_LE(points.size(), r.points.size() / 500);
+    for (std::size_t k = 1; k < points.size(); ++k) {
+        EXPECT_GE(points[k], points[k - 1] + 500);
+        EXPECT_GT(triangles[k], triangles[k - 1]);
+    }
+    EXPECT_LE(points.back(), r.points.size());
+}

@@ -50,6 +50,7 @@
 #include "riemesh/refine/delaunay_refinement.hpp"
 
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -73,6 +74,10 @@ struct IncrementalRefinementOptions {
     bool offCentres = true;             ///< Ungor's off-centres (false: circumcentres only)
     double smallAngleDeg = 60;          ///< input angles below this are small (degrees, in M0)
     double shellAngleDeg = 90;          ///< segments meeting below this are split on concentric shells (degrees)
+    /// Called with the point count and the triangle count of the triangulation (the whole
+    /// convex hull, holes included) every `progressEvery` points; empty = never.
+    std::function<void(std::size_t points, std::size_t triangles)> progress;
+    std::size_t progressEvery = 1 << 16;  ///< points between progress calls (> 0)
 };
 
 struct IncrementalRefinementStats {
