@@ -15,6 +15,7 @@ riemesh_cli_test(tools_cli_image_test cli_image_test.cpp LIBS nlohmann_json::nlo
 riemesh_cli_test(tools_cli_domain_test cli_domain_test.cpp LIBS riemesh::imaging)
 riemesh_cli_test(tools_cli_quality_optimize_test cli_quality_optimize_test.cpp LIBS nlohmann_json::nlohmann_json)
 riemesh_cli_test(tools_cli_terrain_test cli_terrain_test.cpp LIBS nlohmann_json::nlohmann_json)
+riemesh_cli_test(tools_cli_batch_test cli_batch_test.cpp LIBS nlohmann_json::nlohmann_json)
 
 # The --help blocks of docs/commands.md must match the binary (tools/commands_help.py rewrites them).
 find_program(RIEMESH_PYTHON3 NAMES python3)

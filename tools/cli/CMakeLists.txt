@@ -5,6 +5,7 @@ add_executable(riemesh
   suggest.cpp
   metric_spec.cpp
   outputs.cpp
+  batch.cpp
   image_input.cpp
   cmd_check.cpp
   cmd_distance.cpp

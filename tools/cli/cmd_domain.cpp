@@ -6,8 +6,10 @@
 /// canvas, optionally followed by geodesic Lloyd and the optimisation steps with the refinement
 /// bound re-imposed, all in refine::meshDomain (refine/domain_mesher.hpp: the domain's input
 /// vertices and the small-angle protection stay fixed, the other boundary vertices slide along
-/// their segment). This file parses, fills DomainMeshOptions, prints and writes.
+/// their segment). This file parses, fills DomainMeshOptions, prints and writes. Several inputs
+/// (or --jobs / --shard / --skip-existing) make a batch (batch.hpp) with {stem} in the output names.
 
+#include "batch.hpp"
 #include "command.hpp"
 #include "metric_spec.hpp"
 #include "optimize_steps.hpp"
@@ -32,6 +34,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,7 +46,9 @@ namespace riemesh::cli {
 namespace {
 
 struct DomainArgs {
-    std::string input, output, png, report;
+    std::vector<std::string> inputs;  ///< as given
+    std::string input;                ///< the file being processed
+    std::string output, png, report, outdir;
     MetricArgs metric;
     std::optional<double> size, maxRatio, minAngle;
     int lloyd = 0;
@@ -51,6 +56,7 @@ struct DomainArgs {
     std::size_t maxPoints = refine::DomainMeshOptions{}.maxPoints;
     std::vector<std::string> regionSizes;  ///< "ATTRIBUTE=SIZE"
     OptimizeSteps steps;
+    BatchOptions batch;
 };
 
 /// Parses --region-size values "ATTRIBUTE=SIZE".
@@ -181,19 +187,19 @@ void writePicture(const std::string& path, const core::Domain& d, const core::Me
 nlohmann::json reportDomainSteps(const DomainArgs& a, const refine::DomainMeshOptions& o,
                                  const refine::DomainMeshResult& r, const Context& ctx) {
     const bool lengths = a.size.has_value();
-    std::printf("optimising the mesh of %s:\n", a.input.c_str());
+    print(ctx, "optimising the mesh of %s:\n", a.input.c_str());
     nlohmann::json j = reportOptimization(*r.optimization, o.steps, lengths, ctx);
     nlohmann::json bound{{"maxRadiusEdge", r.maxRadiusEdge}, {"trianglesAboveAfterSteps", r.trianglesAboveAfterSteps}};
     if (r.repair) {
-        std::printf("  %zu triangles above the radius-edge bound %.4g (min angle %.2f deg): repairing\n",
-                    r.trianglesAboveAfterSteps, r.maxRadiusEdge, r.repairAngles.minDeg);
+        print(ctx, "  %zu triangles above the radius-edge bound %.4g (min angle %.2f deg): repairing\n",
+              r.trianglesAboveAfterSteps, r.maxRadiusEdge, r.repairAngles.minDeg);
         refine::MeshOptimizationOptions repair;
         repair.angles = r.repairAngles;
         j["repair"] = reportOptimization(*r.repair, repair, lengths, ctx);
     }
     bound["trianglesAboveAtEnd"] = r.trianglesAboveAtEnd;
     if (r.trianglesAboveAtEnd != 0)
-        std::printf("  warning: %zu triangles stay above the bound\n", r.trianglesAboveAtEnd);
+        print(ctx, "  warning: %zu triangles stay above the bound\n", r.trianglesAboveAtEnd);
     j["bound"] = bound;
     return j;
 }
@@ -209,6 +215,7 @@ DomainArgs withDefaults(const DomainArgs& given) {
 void run(const DomainArgs& given, const Context& ctx) {
     const DomainArgs a = withDefaults(given);
     const auto start = std::chrono::steady_clock::now();
+    requireInputFile(a.input, "a .poly file");
     refine::DomainMeshOptions o = meshOptions(a);
     o.steps = a.steps.resolve("domain");
     core::meshFormatOf(a.output);  // refuse a bad extension before the work
@@ -223,9 +230,11 @@ void run(const DomainArgs& given, const Context& ctx) {
         Stage s(ctx, "metric");
         metric = loadMetric(a.metric);
     }
-    o.progress = [](const std::string& stage, int round, std::size_t points) {
-        if (round % 10 == 0) std::fprintf(stderr, "riemesh: %s: round %d, %zu points\n", stage.c_str(), round, points);
-    };
+    if (!ctx.transcript)  // a batch prints one line per file instead
+        o.progress = [](const std::string& stage, int round, std::size_t points) {
+            if (round % 10 == 0)
+                std::fprintf(stderr, "riemesh: %s: round %d, %zu points\n", stage.c_str(), round, points);
+        };
     refine::DomainMeshResult r;
     {
         Stage s(ctx, "mesh");
@@ -258,16 +267,47 @@ void run(const DomainArgs& given, const Context& ctx) {
     outputs.write(a.report,
                   [&] { core::writeFileAtomically(a.report, [&](std::ostream& out) { out << rep.dump(2) << "\n"; }); });
     outputs.commit();
-    std::printf("%s: %zu vertices, %zu triangles, min angle %.2f deg (metric %.2f), max radius-edge %.3f (metric), ",
-                a.output.c_str(), r.mesh.vertices.size(), r.mesh.triangles.size(), qe.minAngleDeg.min,
-                qm.minAngleDeg.min, qm.radiusEdge.max);
-    if (a.size) std::printf("%.1f%% metric edges in [L/sqrt2, L sqrt2], ", 100 * qm.shareEdgesNearTarget);
-    std::printf("%.2f s, peak %.0f MB\n", seconds, peakMemoryMB());
+    print(ctx, "%s: %zu vertices, %zu triangles, min angle %.2f deg (metric %.2f), max radius-edge %.3f (metric), ",
+          a.output.c_str(), r.mesh.vertices.size(), r.mesh.triangles.size(), qe.minAngleDeg.min, qm.minAngleDeg.min,
+          qm.radiusEdge.max);
+    if (a.size) print(ctx, "%.1f%% metric edges in [L/sqrt2, L sqrt2], ", 100 * qm.shareEdgesNearTarget);
+    print(ctx, "%.2f s, peak %.0f MB\n", seconds, peakMemoryMB());
     std::string markers;
     for (const auto& [marker, count] : rep["edgesPerMarker"].items())
         markers += (markers.empty() ? "" : ", ") + std::string("marker ") + marker + ": " +
                    std::to_string(count.get<std::size_t>());
-    std::printf("  constrained edges: %zu (%s)\n", r.mesh.edges.size(), markers.c_str());
+    print(ctx, "  constrained edges: %zu (%s)\n", r.mesh.edges.size(), markers.c_str());
+}
+
+/// One file of the call: its input, {stem} expanded in the output names, relative names in --outdir.
+DomainArgs forFile(const DomainArgs& all, const std::string& input) {
+    DomainArgs a = all;
+    a.input = input;
+    for (std::string* name : {&a.output, &a.png, &a.report}) {
+        *name = expandStem(*name, input);
+        if (!name->empty() && !a.outdir.empty() && std::filesystem::path(*name).is_relative())
+            *name = (std::filesystem::path(a.outdir) / *name).string();
+    }
+    return a;
+}
+
+/// Every file the run of `a` writes (a Triangle mesh as NAME.node and NAME.ele).
+std::vector<std::string> outputsOf(const DomainArgs& a) {
+    core::meshFormatOf(a.output);  // refuse a bad extension before the work
+    requireExtension("domain", a.png, ".png", "--png");
+    std::vector<std::string> out = filesWrittenTo(a.output);
+    for (const std::string& extra : {a.png, a.report})
+        if (!extra.empty()) out.push_back(extra);
+    return out;
+}
+
+/// Several inputs: the batch of run.
+void runDomains(const DomainArgs& a, const Context& ctx) {
+    BatchJob job{"domain", a.inputs, a.outdir};
+    job.fileOptions = {{"-o", a.output}, {"--png", a.png}, {"--report", a.report}};
+    job.outputs = [&a](const std::string& input) { return outputsOf(forFile(a, input)); };
+    job.run = [&a](const std::string& input, const Context& c) { run(forFile(a, input), c); };
+    runBatch(job, a.batch, ctx);
 }
 
 }  // namespace
@@ -277,8 +317,10 @@ void registerDomain(CLI::App& app, const Context& ctx) {
     CLI::App* cmd = app.add_subcommand(
         "domain",
         "Mesh a .poly domain by anisotropic Delaunay refinement on a fast-marching canvas (+ geodesic Lloyd)");
-    cmd->add_option("input", a->input, "domain file (.poly)")->required();
-    cmd->add_option("-o,--output", a->output, "output mesh (.node/.ele, .msh, .vtk, .obj, .svg)")->required();
+    cmd->add_option("input", a->inputs, "domain files (.poly); several make a batch")->required();
+    cmd->add_option("-o,--output", a->output,
+                    "output mesh (.node/.ele, .msh, .vtk, .obj, .svg; {stem} = the input's stem)")
+        ->required();
     addMetricOptions(*cmd, a->metric, false);
     cmd->add_option("--size", a->size,
                     "target edge length in metric units (default with --metric: 1, the metric's unit mesh; without a "
@@ -291,18 +333,31 @@ void registerDomain(CLI::App& app, const Context& ctx) {
     cmd->add_option("--region-size", a->regionSizes,
                     "ATTRIBUTE=SIZE: target edge length in the regions with that attribute (repeatable); a "
                     "region's max area in the .poly applies too");
+    cmd->add_option("--outdir", a->outdir, "directory for relative output names (default: the current directory)");
     cmd->add_option("--png", a->png, "picture, +y up: canvas Voronoi cells of the mesh vertices with the mesh edges");
     addOptimizeOptions(*cmd, a->steps);
     cmd->add_option("--report", a->report,
                     "JSON report (counts, angles, ratios, edge lengths, timings, memory; optimisation steps)");
+    addBatchOptions(*cmd, a->batch);
     cmd->footer(
         "The bounds hold for every triangle not next to an input angle below 60 degrees, in the metric at\n"
         "its centroid as the canvas samples it (within about 1% in the input metric). Optimisation steps\n"
         "raise mean quality; triangles they push above the radius-edge bound are then repaired (angle\n"
         "repair at the bound's angle) and any left are reported (report: optimize.bound).\n"
         "Anisotropic unit mesh recipe: --size 1 --remesh 1 --flips --odt 10 --angles 35,110\n"
-        "(the library's refine::unitMeshRecipe; Python: mesh_domain(domain, metric)).");
-    cmd->callback([a, &ctx]() { run(*a, ctx); });
+        "(the library's refine::unitMeshRecipe; Python: mesh_domain(domain, metric)).\n"
+        "Batch: riemesh domain a.poly b.poly ... -o '{stem}.msh' [--outdir D] [--jobs N] [--shard K/N]\n"
+        "[--skip-existing] runs every file as a single call would (the same outputs, bit for bit), N at a\n"
+        "time; one line per file, a summary, exit status 1 when any file failed (each failure: one line\n"
+        "on stderr, no output of that file). With several inputs, -o, --png and --report must contain\n"
+        "{stem}; two inputs writing the same file are refused. No progress lines inside a file.");
+    cmd->callback([a, &ctx]() {
+        a->steps.resolve("domain");  // a malformed --angles fails before the work
+        if (isBatch(a->inputs.size(), a->batch))
+            runDomains(*a, ctx);
+        else
+            run(forFile(*a, a->inputs.front()), ctx);
+    });
 }
 
 }  // namespace riemesh::cli

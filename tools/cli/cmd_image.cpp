@@ -7,7 +7,10 @@
 /// With --remesh / --flips / --odt / --cpt / --angles, the steps of optimize_steps.hpp then run on
 /// the triangulation in the image's metric (rectangle corners fixed, boundary vertices sliding
 /// along the sides), the vertex values are fitted again and every output describes that mesh.
+/// Several inputs (or --jobs / --shard / --skip-existing) make a batch (batch.hpp): each file
+/// runs as a single call would, output options name one file per input through {stem}.
 
+#include "batch.hpp"
 #include "command.hpp"
 #include "image_input.hpp"
 #include "optimize_steps.hpp"
@@ -39,7 +42,9 @@ namespace {
 namespace fs = std::filesystem;
 
 struct ImageCmdArgs {
-    std::string input, svg, render, mesh, report, outdir;
+    std::vector<std::string> inputs;  ///< as given
+    std::string input;                ///< the file being processed
+    std::string svg, render, mesh, report, outdir;
     std::size_t vertices = 0;
     double density = 2.0;
     // The library's defaults (imaging/image_approximation.hpp), one set for the library, the CLI and Python.
@@ -50,6 +55,7 @@ struct ImageCmdArgs {
     int flipRounds = imaging::ImageApproximationOptions{}.flipRounds;
     bool quiet = false;
     OptimizeSteps steps;
+    BatchOptions batch;
 };
 
 double peakMemoryMB() {
@@ -163,21 +169,22 @@ nlohmann::json optimizeApproximation(const ImageCmdArgs& a, const imaging::Image
     const double psnrBefore = r.psnr;
     refine::MeshOptimizationOptions options = a.steps.resolve("image");
     options.topology.fixedVertices = rectangleCorners(r.mesh);  // whatever --corner-angle says
-    std::printf("optimising the triangulation of %s in its metric:\n", a.input.c_str());
+    print(ctx, "optimising the triangulation of %s in its metric:\n", a.input.c_str());
     nlohmann::json j = optimizeAndReport(r.mesh, &r.metric, options, false, ctx);
     {
         Stage s(ctx, "fit again");
         imaging::refitImageApproximation(values, fit, r);
     }
-    std::printf("  PSNR %.2f dB -> %.2f dB (vertex values fitted again)\n", psnrBefore, r.psnr);
+    print(ctx, "  PSNR %.2f dB -> %.2f dB (vertex values fitted again)\n", psnrBefore, r.psnr);
     j["psnrBeforeDb"] = psnrBefore;
     j["psnrAfterDb"] = r.psnr;
     return j;
 }
 
 void addOptions(CLI::App* cmd, ImageCmdArgs& a) {
-    cmd->add_option("input", a.input,
-                    "input image (png, jpg, tif, ...; 8/16-bit, grey/colour; alpha composited on white)")
+    cmd->add_option("input", a.inputs,
+                    "input images (png, jpg, tif, ...; 8/16-bit, grey/colour; alpha composited on white); "
+                    "several make a batch")
         ->required();
     auto* n = cmd->add_option("-n,--vertices", a.vertices, "vertex budget");
     cmd->add_option("--density", a.density, "vertex budget as a percentage of the pixels (default 2)")
@@ -193,13 +200,90 @@ void addOptions(CLI::App* cmd, ImageCmdArgs& a) {
         ->check(CLI::Range(0.0, 0.95));
     cmd->add_option("--flip-rounds", a.flipRounds, "data-dependent flip rounds (0 = Delaunay connectivity)")
         ->check(CLI::Range(0, 100));
-    cmd->add_option("-o,--svg", a.svg, "SVG output (default STEM.svg)");
+    cmd->add_option("-o,--svg", a.svg, "SVG output (default STEM.svg; {stem} = the input's stem)");
     cmd->add_option("--render", a.render, "rendering of the approximation (default STEM.render.png)");
     cmd->add_option("--mesh", a.mesh, "mesh with vertex colours (.node, .vtk, .obj, .msh)");
     cmd->add_option("--report", a.report, "JSON report (default STEM.report.json)");
     cmd->add_option("--outdir", a.outdir, "directory for the default outputs (default: the input's directory)");
     cmd->add_flag("-q,--quiet", a.quiet, "no progress on stderr");
     addOptimizeOptions(*cmd, a.steps);
+    addBatchOptions(*cmd, a.batch);
+    cmd->footer(
+        "Batch: riemesh image a.png b.jpg ... [--outdir D] [--jobs N] [--shard K/N] [--skip-existing]\n"
+        "runs every file as a single call would (the same outputs, bit for bit), N at a time; one line\n"
+        "per file, a summary, exit status 1 when any file failed (each failure: one line on stderr,\n"
+        "no output of that file). With several inputs, -o, --render, --mesh and --report must contain\n"
+        "{stem} (replaced by each input's stem, e.g. --mesh 'meshes/{stem}.vtk'); two inputs writing\n"
+        "the same file are refused. No per-stage progress in a batch; -v stage lines name the file.");
+}
+
+/// One file of the call: its input, {stem} expanded in the output options, the defaults filled in.
+ImageCmdArgs forFile(const ImageCmdArgs& all, const std::string& input) {
+    ImageCmdArgs a = all;
+    a.input = input;
+    for (std::string* name : {&a.svg, &a.render, &a.mesh, &a.report}) *name = expandStem(*name, input);
+    defaultOutputs(a);
+    return a;
+}
+
+/// Every file the run of `a` writes (the mesh as its Triangle set when .node / .ele).
+std::vector<std::string> outputsOf(const ImageCmdArgs& a) {
+    std::vector<std::string> out{a.svg, a.render, a.report};
+    if (!a.mesh.empty())
+        for (const std::string& f : filesWrittenTo(a.mesh)) out.push_back(f);
+    return out;
+}
+
+/// Approximates one image and writes its outputs (all or nothing).
+void runImage(const ImageCmdArgs& a, const Context& ctx) {
+    const auto start = std::chrono::steady_clock::now();
+    auto seconds = [](auto t0) { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    imaging::ImageApproximationOptions o;
+    o.metric.kind = imaging::parseImageMetricKind(a.metric);
+    o.metric.budget.maxAnisotropy = a.anisotropy;
+    o.fit = imaging::parseFitMethod(a.fit);
+    o.insertFraction = a.insertFraction;
+    o.flipRounds = a.flipRounds;
+    o.keepMetric = a.steps.any();
+    if (!a.quiet && !ctx.transcript)  // a batch prints one line per file instead
+        o.progress = [](const std::string& s) { std::fprintf(stderr, "riemesh image: %s...\n", s.c_str()); };
+    requireInputFile(a.input, "an image");
+    const ImageInput in = readImageInput(a.input, ctx);
+    const cv::Mat& image = in.image;
+    const imaging::ImageValues& values = in.values;
+    const double readSeconds = seconds(start);
+    if (values.width < 2 || values.height < 2)
+        throw core::InputError(a.input + ": the image must be at least 2 x 2 pixels, got " +
+                               std::to_string(values.width) + " x " + std::to_string(values.height));
+    o.vertices = std::size_t(vertexBudget(a.input, values, double(a.vertices), a.density));
+    imaging::ImageApproximationResult r;
+    {
+        Stage s(ctx, "approximate");
+        r = imaging::approximateImage(values, o);
+    }
+    nlohmann::json optimized;
+    if (a.steps.any()) optimized = optimizeApproximation(a, values, o.fit, r, ctx);
+    nlohmann::json report = reportOf(a, r, image, readSeconds, seconds(start));
+    if (!optimized.is_null()) report["optimize"] = optimized;
+    {
+        Stage s(ctx, "write");
+        writeAll(a, r, report);
+    }
+    print(ctx,
+          "%s: %zu vertices, %zu triangles, %s metric, %s fit: PSNR %.2f dB, SSIM %.4f (%.2f s, %.0f MB) -> %s, %s, "
+          "%s%s%s\n",
+          a.input.c_str(), r.mesh.vertexCount(), r.mesh.triangleCount(), a.metric.c_str(), a.fit.c_str(), r.psnr,
+          r.ssim, seconds(start), peakMemoryMB(), a.svg.c_str(), a.render.c_str(), a.report.c_str(),
+          a.mesh.empty() ? "" : ", ", a.mesh.c_str());
+}
+
+/// Several inputs: the batch of runImage.
+void runImages(const ImageCmdArgs& a, const Context& ctx) {
+    BatchJob job{"image", a.inputs, a.outdir};
+    job.fileOptions = {{"-o", a.svg}, {"--render", a.render}, {"--mesh", a.mesh}, {"--report", a.report}};
+    job.outputs = [&a](const std::string& input) { return outputsOf(forFile(a, input)); };
+    job.run = [&a](const std::string& input, const Context& c) { runImage(forFile(a, input), c); };
+    runBatch(job, a.batch, ctx);
 }
 
 }  // namespace
@@ -210,48 +294,11 @@ void registerImage(CLI::App& app, const Context& ctx) {
         app.add_subcommand("image", "Approximate an image by a triangulation: SVG, PNG rendering, PSNR report");
     addOptions(cmd, *a);
     cmd->callback([a, &ctx]() {
-        const auto start = std::chrono::steady_clock::now();
-        auto seconds = [](auto t0) {
-            return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        };
         a->steps.resolve("image");  // a malformed --angles fails before the work
-        imaging::ImageApproximationOptions o;
-        o.metric.kind = imaging::parseImageMetricKind(a->metric);
-        o.metric.budget.maxAnisotropy = a->anisotropy;
-        o.fit = imaging::parseFitMethod(a->fit);
-        o.insertFraction = a->insertFraction;
-        o.flipRounds = a->flipRounds;
-        o.keepMetric = a->steps.any();
-        defaultOutputs(*a);
-        if (!a->quiet)
-            o.progress = [](const std::string& s) { std::fprintf(stderr, "riemesh image: %s...\n", s.c_str()); };
-        const ImageInput in = readImageInput(a->input, ctx);
-        const cv::Mat& image = in.image;
-        const imaging::ImageValues& values = in.values;
-        const double readSeconds = seconds(start);
-        const double n = vertexBudget(a->input, values, double(a->vertices), a->density);
-        if (values.width < 2 || values.height < 2)
-            throw core::InputError(a->input + ": the image must be at least 2 x 2 pixels");
-        o.vertices = std::size_t(n);
-        imaging::ImageApproximationResult r;
-        {
-            Stage s(ctx, "approximate");
-            r = imaging::approximateImage(values, o);
-        }
-        nlohmann::json optimized;
-        if (a->steps.any()) optimized = optimizeApproximation(*a, values, o.fit, r, ctx);
-        nlohmann::json report = reportOf(*a, r, image, readSeconds, seconds(start));
-        if (!optimized.is_null()) report["optimize"] = optimized;
-        {
-            Stage s(ctx, "write");
-            writeAll(*a, r, report);
-        }
-        std::printf(
-            "%s: %zu vertices, %zu triangles, %s metric, %s fit: PSNR %.2f dB, SSIM %.4f (%.2f s, %.0f MB) -> %s, %s, "
-            "%s%s%s\n",
-            a->input.c_str(), r.mesh.vertexCount(), r.mesh.triangleCount(), a->metric.c_str(), a->fit.c_str(), r.psnr,
-            r.ssim, seconds(start), peakMemoryMB(), a->svg.c_str(), a->render.c_str(), a->report.c_str(),
-            a->mesh.empty() ? "" : ", ", a->mesh.c_str());
+        if (isBatch(a->inputs.size(), a->batch))
+            runImages(*a, ctx);
+        else
+            runImage(forFile(*a, a->inputs.front()), ctx);
     });
 }
 

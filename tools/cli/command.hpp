@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -53,10 +54,25 @@ CLI::Validator namedValue(Parse parse) {
         "");
 }
 
-/// Shared state of one `riemesh` invocation.
+/// Shared state of one `riemesh` invocation, or of one file of a batch (batch.hpp).
 struct Context {
     bool verbose = false;  ///< -v: print each stage with its time on stderr
+    /// Set for one file of a batch: its standard-output lines collect here and are printed
+    /// together when the file ends, so parallel files never interleave. Null: print directly.
+    std::string* transcript = nullptr;
+    /// Set for one file of a batch: "[k/N] FILE", the prefix of its stderr lines (-v stages).
+    std::string label;
+    /// Threads one command (one file of a batch) may use for its own work: 0 = all cores; a
+    /// batch of J jobs on C cores sets max(1, C / J), so jobs x threads does not oversubscribe.
+    int threads = 0;
 };
+
+/// printf-style output of a command: to standard output, or appended to ctx.transcript when
+/// set. Either way under the process's output lock, so lines of parallel jobs never mix.
+void print(const Context& ctx, const char* format, ...) __attribute__((format(printf, 2, 3)));
+
+/// Writes `text` (whole lines) to `stream` (stdout or stderr) under the process's output lock.
+void writeLines(std::FILE* stream, const std::string& text);
 
 /// Times one stage of a command; with -v prints "riemesh: <name>: <seconds> s" on stderr
 /// when it ends (nothing when it ends by an exception).

@@ -16,35 +16,35 @@ bool parseAngles(const std::string& text, refine::AngleRange& r) {
     return (in >> r.minDeg >> comma >> r.maxDeg) && comma == ',' && (in >> std::ws).eof();
 }
 
-nlohmann::json remeshJson(const refine::RemeshResult& r, double length) {
+nlohmann::json remeshJson(const refine::RemeshResult& r, double length, const Context& ctx) {
     std::size_t splits = 0, collapses = 0, flips = 0;
     for (const auto& round : r.rounds) splits += round.splits, collapses += round.collapses, flips += round.flips;
-    std::printf("  remesh to L = %g: %d rounds (%s), %zu splits, %zu collapses, %zu flips\n", length, r.iterations,
-                toString(r.stop), splits, collapses, flips);
+    print(ctx, "  remesh to L = %g: %d rounds (%s), %zu splits, %zu collapses, %zu flips\n", length, r.iterations,
+          toString(r.stop), splits, collapses, flips);
     return {{"step", "remesh"}, {"targetLength", length}, {"rounds", r.iterations}, {"stop", toString(r.stop)},
             {"splits", splits}, {"collapses", collapses}, {"flips", flips}};
 }
 
-nlohmann::json flipsJson(const refine::FlipResult& v, const refine::FlipResult& d) {
-    std::printf("  flips: %zu to equalise valences (%s), %zu to the metric Delaunay property (%s)\n", v.flips,
-                toString(v.stop), d.flips, toString(d.stop));
+nlohmann::json flipsJson(const refine::FlipResult& v, const refine::FlipResult& d, const Context& ctx) {
+    print(ctx, "  flips: %zu to equalise valences (%s), %zu to the metric Delaunay property (%s)\n", v.flips,
+          toString(v.stop), d.flips, toString(d.stop));
     return {{"step", "flips"}, {"valenceFlips", v.flips}, {"delaunayFlips", d.flips}, {"stop", toString(d.stop)}};
 }
 
-nlohmann::json smoothingJson(const refine::SmoothingResult& r, refine::SmoothingMethod method) {
+nlohmann::json smoothingJson(const refine::SmoothingResult& r, refine::SmoothingMethod method, const Context& ctx) {
     const char* name = refine::toString(method);
-    std::printf("  %s smoothing: %d sweeps (%s), energy %.6g -> %.6g, %zu moves, %zu rejected, %zu flips\n", name,
-                r.iterations, toString(r.stop), r.energies.front(), r.energies.back(), r.moves, r.rejected, r.flips);
+    print(ctx, "  %s smoothing: %d sweeps (%s), energy %.6g -> %.6g, %zu moves, %zu rejected, %zu flips\n", name,
+          r.iterations, toString(r.stop), r.energies.front(), r.energies.back(), r.moves, r.rejected, r.flips);
     return {{"step", name},     {"sweeps", r.iterations}, {"stop", toString(r.stop)}, {"energies", r.energies},
             {"moves", r.moves}, {"rejected", r.rejected}, {"flips", r.flips}};
 }
 
-nlohmann::json anglesJson(const refine::AngleBoundsResult& r, const refine::AngleRange& range) {
-    std::printf(
-        "  angles in [%g, %g] deg: %zu -> %zu triangles outside, %d rounds (%s), %zu splits, %zu collapses, "
-        "%zu flips\n",
-        range.minDeg, range.maxDeg, r.badBefore, r.badAfter, r.iterations, toString(r.stop), r.splits, r.collapses,
-        r.flips);
+nlohmann::json anglesJson(const refine::AngleBoundsResult& r, const refine::AngleRange& range, const Context& ctx) {
+    print(ctx,
+          "  angles in [%g, %g] deg: %zu -> %zu triangles outside, %d rounds (%s), %zu splits, %zu collapses, "
+          "%zu flips\n",
+          range.minDeg, range.maxDeg, r.badBefore, r.badAfter, r.iterations, toString(r.stop), r.splits, r.collapses,
+          r.flips);
     return {{"step", "angles"},
             {"badBefore", r.badBefore},
             {"badAfter", r.badAfter},
@@ -54,16 +54,16 @@ nlohmann::json anglesJson(const refine::AngleBoundsResult& r, const refine::Angl
 
 /// The JSON (and printed line) of one step that ran.
 nlohmann::json stepJson(const refine::MeshOptimizationResult& r, const refine::MeshOptimizationOptions& o,
-                        refine::OptimizationStep step) {
+                        refine::OptimizationStep step, const Context& ctx) {
     switch (step) {
         case refine::OptimizationStep::Remesh:
-            return remeshJson(*r.remesh, o.remeshLength);
+            return remeshJson(*r.remesh, o.remeshLength, ctx);
         case refine::OptimizationStep::Flips:
-            return flipsJson(*r.valenceFlips, *r.delaunayFlips);
+            return flipsJson(*r.valenceFlips, *r.delaunayFlips, ctx);
         case refine::OptimizationStep::Smoothing:
-            return smoothingJson(*r.smoothing, o.smoothing);
+            return smoothingJson(*r.smoothing, o.smoothing, ctx);
         case refine::OptimizationStep::Angles:
-            return anglesJson(*r.angles, *o.angles);
+            return anglesJson(*r.angles, *o.angles, ctx);
     }
     return {};
 }
@@ -116,22 +116,22 @@ void addOptimizeOptions(CLI::App& cmd, OptimizeSteps& s) {
         ->group(group);
 }
 
-void printQuality(const char* when, const core::QualityReport& q, bool withLengths) {
-    std::printf("  %-7s %zu vertices, %zu triangles; q min %.4f mean %.4f; angles %.2f..%.2f deg", when, q.vertices,
-                q.triangleCount, q.q.min, q.q.mean, q.minAngleDeg.min, q.maxAngleDeg.max);
-    if (withLengths) std::printf("; edges near target %.2f %%", 100 * q.shareEdgesNearTarget);
-    std::printf("\n");
+void printQuality(const char* when, const core::QualityReport& q, bool withLengths, const Context& ctx) {
+    print(ctx, "  %-7s %zu vertices, %zu triangles; q min %.4f mean %.4f; angles %.2f..%.2f deg", when, q.vertices,
+          q.triangleCount, q.q.min, q.q.mean, q.minAngleDeg.min, q.maxAngleDeg.max);
+    if (withLengths) print(ctx, "; edges near target %.2f %%", 100 * q.shareEdgesNearTarget);
+    print(ctx, "\n");
 }
 
 nlohmann::json reportOptimization(const refine::MeshOptimizationResult& r, const refine::MeshOptimizationOptions& o,
                                   bool printLengths, const Context& ctx) {
-    printQuality("before:", r.before, printLengths);
+    printQuality("before:", r.before, printLengths, ctx);
     nlohmann::json steps = nlohmann::json::array();
     for (const refine::OptimizationStepRecord& s : r.steps) {
-        steps.push_back(stepJson(r, o, s.step));
+        steps.push_back(stepJson(r, o, s.step, ctx));
         Stage::report(ctx, stageName(s.step, o), s.seconds);
     }
-    printQuality("after:", r.after, printLengths);
+    printQuality("after:", r.after, printLengths, ctx);
     return {{"steps", steps},
             {"before", qualityJson(r.before, r.checkBefore)},
             {"after", qualityJson(r.after, r.checkAfter)}};

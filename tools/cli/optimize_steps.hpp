@@ -37,8 +37,8 @@ struct OptimizeSteps {
 /// (one option group, the same names and descriptions in every command).
 void addOptimizeOptions(CLI::App& cmd, OptimizeSteps& steps);
 
-/// Prints "  <when> N vertices, M triangles; q ...; angles ..[; edges near target P %]".
-void printQuality(const char* when, const core::QualityReport& q, bool withLengths);
+/// Prints (print(ctx, ...)) "  <when> N vertices, M triangles; q ...; angles ..[; edges near target P %]".
+void printQuality(const char* when, const core::QualityReport& q, bool withLengths, const Context& ctx);
 
 /// Prints the quality before, one line per step and the quality after (with -v, each step's
 /// time on stderr); returns {"steps": [one object per step], "before": ..., "after": ...}.

@@ -11,6 +11,14 @@ void requireExtension(const std::string& command, const std::string& path, const
         throw UsageError(command + ": " + option + " must name a " + ext + " file, got '" + path + "'");
 }
 
+std::vector<std::string> filesWrittenTo(const std::string& path) {
+    const std::filesystem::path p(path);
+    if (p.extension() != ".node" && p.extension() != ".ele") return {path};
+    std::vector<std::string> out;
+    for (const char* ext : {".node", ".ele"}) out.push_back(std::filesystem::path(p).replace_extension(ext).string());
+    return out;
+}
+
 OutputSet::~OutputSet() {
     if (committed_) return;
     std::error_code ec;

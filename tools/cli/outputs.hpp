@@ -13,6 +13,10 @@ namespace riemesh::cli {
 /// is empty or ends in `ext` (e.g. ".npy").
 void requireExtension(const std::string& command, const std::string& path, const char* ext, const char* option);
 
+/// The files a write to `path` makes: the Triangle set NAME.node and NAME.ele for a `.node` or
+/// `.ele` path (NAME.edge is optional), else `path` itself.
+std::vector<std::string> filesWrittenTo(const std::string& path);
+
 /// A set of output files written one after the other (each write itself atomic). If the set is
 /// not committed (a write threw, or anything after it did), the destructor removes every file
 /// the set wrote, so a failed run leaves no partial output set behind.
