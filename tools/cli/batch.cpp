@@ -16,6 +16,7 @@
 #include <new>
 #include <thread>
 
+#include <sched.h>
 #include <unistd.h>
 
 namespace riemesh::cli {
@@ -23,6 +24,15 @@ namespace riemesh::cli {
 namespace fs = std::filesystem;
 
 namespace {
+
+/// The cores this process may run on: its CPU affinity (what Slurm, cgroups' cpusets and taskset
+/// grant), else std::thread::hardware_concurrency; at least 1.
+int availableCores() {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (::sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+    return int(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 /// Parses a whole non-negative decimal integer; false otherwise.
 bool parseCount(const std::string& s, std::size_t& out) {
@@ -93,7 +103,7 @@ void finishBatch(const std::string& command, const BatchSummary& sum, const Shar
 
 void addBatchOptions(CLI::App& cmd, BatchOptions& b) {
     const std::string group = "Batch (several inputs)";
-    cmd.add_option("--jobs", b.jobs, "files processed at once (default: all cores)")
+    cmd.add_option("--jobs", b.jobs, "files processed at once (default: all the cores this process may use)")
         ->check(CLI::Range(1, 1024))
         ->group(group);
     cmd.add_option("--shard", b.shard,
@@ -197,7 +207,7 @@ BatchSummary runBatch(const BatchJob& job, const BatchOptions& options, const Co
 
     BatchSummary sum;
     sum.files = files.size();
-    const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+    const int cores = availableCores();
     sum.jobs =
         std::max(1, std::min(options.jobs > 0 ? options.jobs : cores, int(std::max<std::size_t>(files.size(), 1))));
     const int threadsPerJob = std::max(1, cores / sum.jobs);
