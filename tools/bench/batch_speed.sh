@@ -17,6 +17,9 @@ for i in 1 2 3; do
 done
 mkdir "$work/out1" "$work/out2"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
+# With the kernel's autogroup scheduling on, each session gets an equal share of a busy machine,
+# however many threads it runs: --jobs 2 then cannot gain while other sessions keep the cores busy.
+echo "autogroup scheduling: $(cat /proc/sys/kernel/sched_autogroup_enabled 2>/dev/null || echo unknown)"
 hyperfine --warmup 1 --runs "$runs" --export-json "$work/times.json" \
   -n "jobs 1" "$riemesh image $work/*.png --density 2 --outdir $work/out1 --jobs 1" \
   -n "jobs 2" "$riemesh image $work/*.png --density 2 --outdir $work/out2 --jobs 2"
@@ -25,7 +28,12 @@ echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 import json, statistics, sys
 r = {x["command"]: x for x in json.load(open(sys.argv[1]))["results"]}
 one, two = statistics.median(r["jobs 1"]["times"]), statistics.median(r["jobs 2"]["times"])
-print(f"median: jobs 1 {one:.2f} s, jobs 2 {two:.2f} s, speed-up {one / two:.2f}x")
+print(f"median wall time: jobs 1 {one:.2f} s, jobs 2 {two:.2f} s, speed-up {one / two:.2f}x")
+# CPU time (user + system): what the work costs whatever the load; on 2 idle cores the jobs-2 run
+# cannot take less than half its CPU time, so 2 * cpu1 / cpu2 bounds its speed-up from above.
+cpu = {k: v["user"] + v["system"] for k, v in r.items()}  # hyperfine's means
+print(f"mean CPU time: jobs 1 {cpu['jobs 1']:.2f} s, jobs 2 {cpu['jobs 2']:.2f} s; "
+      f"bound on the speed-up on 2 idle cores: {2 * cpu['jobs 1'] / cpu['jobs 2']:.2f}x")
 PY
 for f in "$work"/out1/*; do cmp -s "$f" "$work/out2/$(basename "$f")" || case "$f" in
   *.report.json) ;;  # times and memory differ
