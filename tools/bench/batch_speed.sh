@@ -29,11 +29,11 @@ import json, statistics, sys
 r = {x["command"]: x for x in json.load(open(sys.argv[1]))["results"]}
 one, two = statistics.median(r["jobs 1"]["times"]), statistics.median(r["jobs 2"]["times"])
 print(f"median wall time: jobs 1 {one:.2f} s, jobs 2 {two:.2f} s, speed-up {one / two:.2f}x")
-# CPU time (user + system): what the work costs whatever the load; on 2 idle cores the jobs-2 run
-# cannot take less than half its CPU time, so 2 * cpu1 / cpu2 bounds its speed-up from above.
+# CPU time (user + system): what the work costs whatever the load. On 2 idle cores a run's wall
+# time is about its CPU time over its jobs, so 2 * cpu1 / cpu2 estimates the speed-up there.
 cpu = {k: v["user"] + v["system"] for k, v in r.items()}  # hyperfine's means
 print(f"mean CPU time: jobs 1 {cpu['jobs 1']:.2f} s, jobs 2 {cpu['jobs 2']:.2f} s; "
-      f"bound on the speed-up on 2 idle cores: {2 * cpu['jobs 1'] / cpu['jobs 2']:.2f}x")
+      f"estimated speed-up on 2 idle cores: {2 * cpu['jobs 1'] / cpu['jobs 2']:.2f}x")
 PY
 for f in "$work"/out1/*; do cmp -s "$f" "$work/out2/$(basename "$f")" || case "$f" in
   *.report.json) ;;  # times and memory differ
