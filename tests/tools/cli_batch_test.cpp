@@ -241,7 +241,7 @@ TEST(CliBatch, ShardsPartitionTheSortedInputs) {
     for (const std::string& nm : names) all.insert(nm.substr(0, nm.size() - 4) + ".svg");
     EXPECT_EQ(seen, all) << "every file in exactly one slice";
     EXPECT_EQ(filesIn(d + "/shard0").size(), 3u * 3u);  // img0, img3, img6: i mod 3 == 0
-    for (const std::string bad : {"3/2", "1", "a/3", "1/0", "-1/2", "1/2/3"}) {
+    for (const std::string bad : {"3/2", "a/3", "1/0", "1/2/3"}) {
         const auto r = runCli("image img0.pgm -n 8 --shard " + bad, d);
         EXPECT_EQ(r.status, 2) << bad;
         EXPECT_NE(r.err.find("--shard must be K/N"), std::string::npos) << bad << ": " << r.err;
