@@ -2,8 +2,6 @@
 
 #include "riemesh/core/error.hpp"
 
-#include <opencv2/core/utility.hpp>
-
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -211,7 +209,7 @@ BatchSummary runBatch(const BatchJob& job, const BatchOptions& options, const Co
     sum.jobs =
         std::max(1, std::min(options.jobs > 0 ? options.jobs : cores, int(std::max<std::size_t>(files.size(), 1))));
     const int threadsPerJob = std::max(1, cores / sum.jobs);
-    cv::setNumThreads(threadsPerJob);  // OpenCV's own parallel loops inside one file: jobs x threads <= cores
+    if (job.setThreads) job.setThreads(threadsPerJob);
 
     std::mutex doneLock;  // completion order, counts and the lines printed for it
     std::size_t done = 0;

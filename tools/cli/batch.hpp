@@ -73,6 +73,9 @@ struct BatchJob {
     std::vector<std::pair<std::string, std::string>> fileOptions;
     /// Every output file the run of `input` writes; may throw UsageError for a bad name.
     std::function<std::vector<std::string>(const std::string& input)> outputs;
+    /// Called once before the files run with the threads one file may use, max(1, cores / jobs)
+    /// (e.g. to size a library's thread pool); may be empty.
+    std::function<void(int threadsPerJob)> setThreads;
     /// Runs one file, printing through print(ctx, ...); throws to fail that file only.
     std::function<void(const std::string& input, const Context& ctx)> run;
 };

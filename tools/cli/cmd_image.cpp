@@ -25,6 +25,7 @@
 #include "riemesh/imaging/render.hpp"
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -283,6 +284,7 @@ void runImages(const ImageCmdArgs& a, const Context& ctx) {
     job.fileOptions = {{"-o", a.svg}, {"--render", a.render}, {"--mesh", a.mesh}, {"--report", a.report}};
     job.outputs = [&a](const std::string& input) { return outputsOf(forFile(a, input)); };
     job.run = [&a](const std::string& input, const Context& c) { runImage(forFile(a, input), c); };
+    job.setThreads = [](int n) { cv::setNumThreads(n); };  // OpenCV's loops in one file: jobs x threads <= cores
     runBatch(job, a.batch, ctx);
 }
 
