@@ -8,6 +8,7 @@ add_library(riemesh_cli_common STATIC
   suggest.cpp
   metric_spec.cpp
   outputs.cpp
+  batch.cpp
   optimize_steps.cpp
   quality_json.cpp
 )
