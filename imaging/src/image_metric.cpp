@@ -45,14 +45,22 @@ cv::Mat smoothed(const cv::Mat& m, double sigma) {
     return out;
 }
 
-/// d^(dx,dy) of a CV_64F image with 3x3 Sobel kernels scaled to unit-spacing derivatives.
+/// d^(dx,dy) of an image with 3x3 Sobel kernels scaled to unit-spacing derivatives (same depth).
 cv::Mat derivative(const cv::Mat& m, int dx, int dy) {
     cv::Mat out;
     const double scale = (dx + dy == 1) ? 1.0 / 8.0 : 1.0 / 4.0;
-    cv::Sobel(m, out, CV_64F, dx, dy, 3, scale, 0, cv::BORDER_REFLECT);
+    cv::Sobel(m, out, m.depth(), dx, dy, 3, scale, 0, cv::BORDER_REFLECT);
     return out;
 }
 
+/// The channels as CV_32F images (the 8-bit scale needs no more: the separable filters run on floats).
+std::vector<cv::Mat> channels32(const ImageValues& image) {
+    std::vector<cv::Mat> out;
+    for (int k = 0; k < image.channels; ++k) out.push_back(channelOf(image, k));
+    return out;
+}
+
+/// The channels as CV_64F images (second derivatives need the precision).
 std::vector<cv::Mat> channels64(const ImageValues& image) {
     std::vector<cv::Mat> out;
     for (int k = 0; k < image.channels; ++k) {
@@ -98,8 +106,8 @@ core::MetricField structureMetric(const ImageValues& image, const StructureMetri
     requireNonNegative(o.rhoPx, "structure rhoPx");
     requirePositive(o.epsilon, "structure epsilon");
     if (!(o.alpha >= 0 && o.alpha <= 1)) throw core::InputError("image metric: structure alpha must be in [0, 1]");
-    cv::Mat txx = cv::Mat::zeros(image.height, image.width, CV_64F), txy = txx.clone(), tyy = txx.clone();
-    for (const cv::Mat& ch : channels64(image)) {
+    cv::Mat txx = cv::Mat::zeros(image.height, image.width, CV_32F), txy = txx.clone(), tyy = txx.clone();
+    for (const cv::Mat& ch : channels32(image)) {
         const cv::Mat s = smoothed(ch, o.sigmaPx);
         const cv::Mat gx = derivative(s, 1, 0), gy = derivative(s, 0, 1);
         txx += gx.mul(gx);
@@ -109,16 +117,21 @@ core::MetricField structureMetric(const ImageValues& image, const StructureMetri
     txx = smoothed(txx, o.rhoPx), txy = smoothed(txy, o.rhoPx), tyy = smoothed(tyy, o.rhoPx);
     const double e2 = o.epsilon * o.epsilon;
     core::Grid2<Tensor2> t(pixelGrid(image));
-    for (int r = 0; r < image.height; ++r)
+    for (int r = 0; r < image.height; ++r) {
+        const float *pxx = txx.ptr<float>(r), *pxy = txy.ptr<float>(r), *pyy = tyy.ptr<float>(r);
         for (int c = 0; c < image.width; ++c) {
-            const core::TensorEigen e =
-                Tensor2(txx.at<double>(r, c), txy.at<double>(r, c), tyy.at<double>(r, c)).eigen();
-            const double t1 = std::max(e.l2, 0.0), t2 = std::max(e.l1, 0.0);  // t1 >= t2; e.e2 = gradient direction
+            const double a = pxx[c], b = pxy[c], d = pyy[c];
+            const double half = 0.5 * (a + d), rad = std::hypot(0.5 * (a - d), b);
+            const double t1 = std::max(half + rad, 0.0), t2 = std::max(half - rad, 0.0);  // t1 >= t2
             const double d2 = e2 + t1 + t2;
             const double ratio = std::pow((e2 + t1) / (e2 + t2), 0.5 * o.alpha);
-            // cheap along the edge (T's eigenvector of t2 = e.e1), expensive across it
-            t(r, c) = Tensor2::fromEigen(d2 / ratio, d2 * ratio, e.angleRad);
+            // cheap along the edge (T's eigenvector of t2), expensive across it (the gradient
+            // direction, projector P = (T - t2 Id) / (t1 - t2)): d2/ratio Id + d2 (ratio - 1/ratio) P
+            const double lo = d2 / ratio, k = rad > 0 ? (d2 * ratio - lo) / (2 * rad) : 0.0;
+            const double m = half - rad;
+            t(r, c) = Tensor2(lo + k * (a - m), k * b, lo + k * (d - m));
         }
+    }
     return core::MetricField(std::move(t));
 }
 
@@ -188,9 +201,9 @@ core::MetricField curvatureMetric(const ImageValues& image, const CurvatureMetri
     return fromCost(image, cost);
 }
 
-/// Eigenvalues and angle of every node of the raw metric.
+/// Eigenvalues of every node of the raw metric.
 struct RawEigen {
-    std::vector<double> l1, l2, angle;
+    std::vector<double> l1, l2;
 };
 
 /// Applies scale s and the bounds to one node's eigenvalues.
@@ -210,6 +223,34 @@ double predicted(const RawEigen& e, double s, double lmin, double lmax, double a
     return c * sum;
 }
 
+/// The scale s at which `predict(s)` (non-decreasing) meets `target`: regula falsi (Illinois) on
+/// log(predict) against log(s), bracketed by [lo, hi] in log s; the prediction is about
+/// proportional to s, so a few evaluations reach the relative tolerance.
+template <class F>
+double scaleForBudget(F&& predict, double target, double lo, double hi) {
+    const double logTarget = std::log(target);
+    auto f = [&](double x) { return std::log(std::max(predict(std::exp(x)), 1e-300)) - logTarget; };
+    double flo = f(lo), fhi = f(hi);
+    if (flo >= 0) return std::exp(lo);
+    if (fhi <= 0) return std::exp(hi);
+    int side = 0;
+    for (int it = 0; it < 100 && hi - lo > 1e-12; ++it) {
+        const double x = (lo * fhi - hi * flo) / (fhi - flo);
+        const double fx = f(x);
+        if (std::abs(fx) < 1e-10) return std::exp(x);
+        if (fx < 0) {
+            lo = x, flo = fx;
+            if (side == -1) fhi *= 0.5;
+            side = -1;
+        } else {
+            hi = x, fhi = fx;
+            if (side == 1) flo *= 0.5;
+            side = 1;
+        }
+    }
+    return std::exp(0.5 * (lo + hi));
+}
+
 }  // namespace
 
 ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetOptions& o) {
@@ -223,22 +264,19 @@ ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetO
     const double aniso2 = o.maxAnisotropy * o.maxAnisotropy;
     RawEigen e;
     const std::size_t n = raw.tensors().size();
-    e.l1.resize(n), e.l2.resize(n), e.angle.resize(n);
+    e.l1.resize(n), e.l2.resize(n);
     double rawSum = 0;
     for (std::size_t i = 0; i < n; ++i) {
-        const core::TensorEigen d = raw.node(i).eigen();
-        e.l1[i] = std::max(d.l1, 1e-300), e.l2[i] = std::max(d.l2, 1e-300), e.angle[i] = d.angleRad;
+        const Tensor2& m = raw.node(i);
+        const double half = 0.5 * (m.m11 + m.m22), rad = std::hypot(0.5 * (m.m11 - m.m22), m.m12);
+        e.l1[i] = std::max(half - rad, 1e-300), e.l2[i] = std::max(half + rad, 1e-300);
         rawSum += std::sqrt(e.l1[i] * e.l2[i]);
     }
     double s = 1;
     if (o.vertices > 0 && rawSum > 0) {
-        const double s0 = o.vertices / (o.unitMeshConstant * rawSum);
-        double lo = std::log(s0) - 30, hi = std::log(s0) + 30;
-        for (int it = 0; it < 50; ++it) {
-            const double mid = 0.5 * (lo + hi);
-            (predicted(e, std::exp(mid), lmin, lmax, aniso2, o.unitMeshConstant) < o.vertices ? lo : hi) = mid;
-        }
-        s = std::exp(0.5 * (lo + hi));
+        const double s0 = std::log(o.vertices / (o.unitMeshConstant * rawSum));
+        s = scaleForBudget([&](double x) { return predicted(e, x, lmin, lmax, aniso2, o.unitMeshConstant); },
+                           o.vertices, s0 - 30, s0 + 30);
     }
     ImageMetricResult r;
     r.scale = s;
@@ -246,7 +284,12 @@ ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetO
     for (std::size_t i = 0; i < n; ++i) {
         double a, b;
         bounded(s, e.l1[i], e.l2[i], lmin, lmax, aniso2, a, b);
-        raw.tensors()[i] = core::Tensor2::fromEigen(a, b, e.angle[i]);
+        // same eigenvectors, eigenvalues (a, b): a Id + (b - a) P, P the projector on the l2 eigenvector
+        Tensor2& m = raw.tensors()[i];
+        const double gap = e.l2[i] - e.l1[i];
+        const double k = gap > 1e-12 * e.l2[i] ? (b - a) / gap : 0.0;
+        m = k == 0.0 ? Tensor2(0.5 * (a + b), 0, 0.5 * (a + b))
+                     : Tensor2(a + k * (m.m11 - e.l1[i]), k * m.m12, a + k * (m.m22 - e.l1[i]));
         anisoSum += std::sqrt(b / a);
     }
     r.predictedVertices = predicted(e, s, lmin, lmax, aniso2, o.unitMeshConstant);
