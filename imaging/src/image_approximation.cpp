@@ -66,6 +66,7 @@ std::vector<core::Point2> samplePoints(const core::MetricField& metric, const st
     if (extra == 0) return out;
     refine::FarthestPointOptions fo;
     fo.initialPoints = snapped;
+    fo.seedTogether = true;
     fo.maxPoints = std::min(snapped.size() + extra, g.size());
     const refine::FarthestPointResult r = refine::farthestPointSampling(metric, fo);
     // Samples on the last column/row of a coarse grid sit less than `spacing` px from the image's

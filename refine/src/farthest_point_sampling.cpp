@@ -196,7 +196,18 @@ void FarthestPointSampler::init() {
         d.insertPoint(d.deterministicStart());
         return;
     }
-    for (const Point2& p : d.opt.initialPoints) d.insertPoint(p);
+    if (!d.opt.seedTogether) {
+        for (const Point2& p : d.opt.initialPoints) d.insertPoint(p);
+        return;
+    }
+    for (const Point2& p : d.opt.initialPoints) {
+        d.fm.addSource(fastmarch::Source{p, int(d.points.size()), 0.0});
+        d.points.push_back(p);
+    }
+    d.fm.run();
+    d.touched += d.fm.touchedInPropagation();
+    d.accepted += d.fm.acceptedInPropagation();
+    d.eps.assign(d.points.size(), std::max(0.0, d.bm.top(d.fm.distance()).value));
 }
 
 bool FarthestPointSampler::step() {

@@ -137,6 +137,26 @@ TEST(FarthestPointSampling, InitialPointsComeFirstAndEveryNodeStops) {
     EXPECT_EQ(all.eps.back(), 0.0);
 }
 
+// Seeding the initial points in one propagation gives the same distance field as one local
+// update per point (the kernel's values agree to rounding) and the same samples after them.
+TEST(FarthestPointSampling, SeedingTogetherMatchesOneByOne) {
+    const core::MetricField metric = core::MetricField::fromSizes(grid(40, 30), 1.0, 0.4, 0.5);
+    FarthestPointOptions o;
+    for (int i = 0; i < 40; i += 3) o.initialPoints.push_back({double(i), 0.0});
+    for (int i = 1; i < 30; i += 4) o.initialPoints.push_back({39.0, double(i)});
+    o.maxPoints = 60;
+    const refine::FarthestPointResult one = refine::farthestPointSampling(metric, o);
+    o.seedTogether = true;
+    const refine::FarthestPointResult together = refine::farthestPointSampling(metric, o);
+    ASSERT_EQ(together.points.size(), one.points.size());
+    EXPECT_EQ(together.points, one.points);
+    ASSERT_EQ(together.eps.size(), one.eps.size());
+    const std::size_t seeds = o.initialPoints.size();
+    EXPECT_EQ(together.eps[0], together.eps[seeds - 1]);
+    for (std::size_t k = seeds - 1; k < one.eps.size(); ++k) EXPECT_NEAR(together.eps[k], one.eps[k], 1e-9);
+    EXPECT_LT(together.nodesTouched, one.nodesTouched);
+}
+
 // Local updates: the total work stays within 2 N ln(n), far below n full recomputations.
 TEST(FarthestPointSampling, NodesTouchedStayNearNLogN) {
     const core::MetricField metric = rtest::sizes(grid(200, 200), 10.0, 1.0, 0.3);

@@ -50,6 +50,11 @@ struct FarthestPointOptions {
     /// Starting points, physical coordinates (inside the grid and the mask). Empty = one
     /// deterministic start (inside node nearest the grid centre).
     std::vector<core::Point2> initialPoints;
+    /// Seed the initial points together, in one propagation, instead of one local update each
+    /// (the same covering up to the kernel's rounding; much cheaper for many initial points,
+    /// e.g. a sampled boundary). Their eps entries then all hold the covering radius after the
+    /// last of them.
+    bool seedTogether = false;
     /// Options of the fast-marching kernel (stencil, heap). Stop criteria there must stay off.
     fastmarch::FastMarchOptions marching;
     /// Side of the blocks of the farthest-node structure, in nodes (>= 2).
