@@ -12,6 +12,7 @@ add_library(riemesh_imaging SHARED
   src/render.cpp
   src/grid_mesh.cpp
   src/pixel_mesh.cpp
+  src/pixel_fit.cpp
   src/data_dependent.cpp
   src/planar_delaunay.cpp
   src/image_approximation.cpp

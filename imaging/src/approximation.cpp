@@ -105,19 +105,13 @@ double plMeanSquaredError(const core::TriMesh& mesh, const PixelMap& map, const 
     const std::size_t ch = std::size_t(image.channels);
     double sum = 0;
     std::size_t count = 0;
-    for (std::size_t p = 0; p < map.triangle.size(); ++p) {
-        const std::int32_t t = map.triangle[p];
-        if (t < 0) continue;
-        const auto& tri = mesh.triangles[std::size_t(t)];
-        const auto& w = map.weights[p];
+    forEachPlValue(mesh, map, values, ch, [&](std::size_t p, const double* f) {
         for (std::size_t k = 0; k < ch; ++k) {
-            const double f = w[0] * values[std::size_t(tri[0]) * ch + k] + w[1] * values[std::size_t(tri[1]) * ch + k] +
-                             w[2] * values[std::size_t(tri[2]) * ch + k];
-            const double e = f - image.data[p * ch + k];
+            const double e = f[k] - image.data[p * ch + k];
             sum += e * e;
         }
         ++count;
-    }
+    });
     return count ? sum / double(count * ch) : 0.0;
 }
 

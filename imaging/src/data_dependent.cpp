@@ -9,16 +9,6 @@ namespace riemesh::imaging {
 
 namespace {
 
-/// Refits the values on the current mesh; returns the MSE. `map` is scratch storage, reused
-/// across refits.
-double refit(detail::PixelMesh& pm, const ImageValues& image, const FitOptions& fit, PixelMap& map) {
-    const core::TriMesh m = pm.toTriMesh();
-    pm.toPixelMap(map);
-    FitResult r = fitVertexValues(m, map, image, fit);
-    pm.setValues(std::move(r.values));
-    return r.mse;
-}
-
 /// One insertion batch: splits the `count` worst triangles at their worst pixels; returns the
 /// number of vertices inserted and flips made.
 std::pair<std::size_t, std::size_t> insertBatch(detail::PixelMesh& pm, std::size_t count,
@@ -52,11 +42,11 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
                                     const DataDependentOptions& o) {
     core::validateMesh(mesh, "image mesh");
     const PixelMap map = rasterizeMesh(mesh, image.width, image.height);
-    FitResult first = fitVertexValues(mesh, map, image, o.fit);
+    FitOptions interpolated = o.fit;
+    interpolated.method = FitMethod::Interpolate;
     DataDependentResult r;
-    r.mseHistory.push_back(first.mse);
-    detail::PixelMesh pm(mesh, map, image, std::move(first.values));
-    PixelMap scratch;
+    detail::PixelMesh pm(mesh, map, image, fitVertexValues(mesh, map, image, interpolated).values);
+    r.mseHistory.push_back(pm.refit(o.fit));
     while (r.inserted < o.insertVertices) {
         const std::size_t want =
             std::min(o.insertVertices - r.inserted,
@@ -64,7 +54,7 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
         const auto [added, flips] = insertBatch(pm, want, o);
         r.inserted += added;
         r.flips += flips;
-        r.mseHistory.push_back(refit(pm, image, o.fit, scratch));
+        r.mseHistory.push_back(pm.refit(o.fit));
         if (added == 0) break;
     }
     r.stop = o.flipRounds > 0 ? DataDependentStop::RoundLimit : DataDependentStop::NoFlips;
@@ -75,7 +65,7 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
             r.stop = DataDependentStop::Converged;
             break;
         }
-        r.mseHistory.push_back(refit(pm, image, o.fit, scratch));
+        r.mseHistory.push_back(pm.refit(o.fit));
     }
     const bool interpolate = o.fit.method == FitMethod::Interpolate;
     // A vertex is tried again only when it or a neighbour moved in the previous pass.
@@ -91,14 +81,14 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
             }
         active.swap(next);
         r.flips += pm.flipSweep(pm.interiorEdges(), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
-        r.mseHistory.push_back(refit(pm, image, o.fit, scratch));
+        r.mseHistory.push_back(pm.refit(o.fit));
     }
     r.mesh = pm.toTriMesh();
-    const PixelMap finalMap = pm.toPixelMap();
+    r.map = pm.toPixelMap();
     r.fit.channels = image.channels;
     r.fit.values = pm.values();
-    r.fit.pixels = finalMap.pixelCount() - finalMap.uncovered;
-    r.fit.mse = plMeanSquaredError(r.mesh, finalMap, image, r.fit.values);
+    r.fit.pixels = pm.coveredPixels();
+    r.fit.mse = r.fit.pixels ? pm.totalError() / double(r.fit.pixels * std::size_t(image.channels)) : 0.0;
     return r;
 }
 

@@ -97,7 +97,7 @@ void report(const ImageApproximationOptions& o, const char* stage) {
 
 /// Renders r.mesh with its vertex values at the input size; sets r.rendering, r.psnr and r.ssim.
 void renderAndScore(const ImageValues& image, const PixelMap& map, ImageApproximationResult& r) {
-    r.rendering = toMat8(renderPiecewiseLinear(r.mesh, map, r.mesh.attributes, image.channels));
+    r.rendering = renderPiecewiseLinear8(r.mesh, map, r.mesh.attributes, image.channels);
     const cv::Mat reference = toMat8(image);
     r.psnr = psnr(reference, r.rendering);
     r.ssim = ssim(reference, r.rendering);
@@ -147,6 +147,7 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     report(o, "improve");
     t = Clock::now();
     DataDependentResult improved = improveForImage(mesh, image, dd);
+    const PixelMap map = std::move(improved.map);
     r.mesh = std::move(improved.mesh);
     r.insertedVertices = improved.inserted;
     r.flips = improved.flips;
@@ -156,7 +157,7 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
 
     report(o, "render");
     t = Clock::now();
-    renderAndScore(image, rasterizeMesh(r.mesh, image.width, image.height), r);
+    renderAndScore(image, map, r);
     r.timings.render = since(t);
     if (o.keepMetric) r.metric = std::move(metric.metric);
     return r;

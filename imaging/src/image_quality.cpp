@@ -24,7 +24,7 @@ void checkPair(const cv::Mat& a, const cv::Mat& b, const char* what) {
         throw core::InputError(std::string(what) + ": 8-bit pictures expected");
 }
 
-/// Mean SSIM of two single-channel CV_64F pictures.
+/// Mean SSIM of two single-channel CV_32F pictures (8-bit values: float sums are exact enough).
 double ssimChannel(const cv::Mat& x, const cv::Mat& y) {
     const double c1 = std::pow(0.01 * 255, 2), c2 = std::pow(0.03 * 255, 2);
     const cv::Size win(11, 11);
@@ -34,17 +34,19 @@ double ssimChannel(const cv::Mat& x, const cv::Mat& y) {
         cv::GaussianBlur(m, out, win, sigma, sigma, cv::BORDER_REFLECT);
         return out;
     };
-    const cv::Mat mx = blur(x), my = blur(y);
-    const cv::Mat sxx = blur(x.mul(x)) - mx.mul(mx);
-    const cv::Mat syy = blur(y.mul(y)) - my.mul(my);
-    const cv::Mat sxy = blur(x.mul(y)) - mx.mul(my);
-    cv::Mat num = (2 * mx.mul(my) + c1).mul(2 * sxy + c2);
-    cv::Mat den = (mx.mul(mx) + my.mul(my) + c1).mul(sxx + syy + c2);
-    cv::Mat map;
-    cv::divide(num, den, map);
-    const int r = 5;
-    if (map.rows > 2 * r && map.cols > 2 * r) map = map(cv::Rect(r, r, map.cols - 2 * r, map.rows - 2 * r));
-    return cv::mean(map)[0];
+    const cv::Mat mx = blur(x), my = blur(y), xx = blur(x.mul(x)), yy = blur(y.mul(y)), xy = blur(x.mul(y));
+    const int r = (x.rows > 10 && x.cols > 10) ? 5 : 0;  // the border, where the window leaves the image
+    double sum = 0;
+    for (int i = r; i < x.rows - r; ++i) {
+        const float *pmx = mx.ptr<float>(i), *pmy = my.ptr<float>(i), *pxx = xx.ptr<float>(i), *pyy = yy.ptr<float>(i),
+                    *pxy = xy.ptr<float>(i);
+        for (int j = r; j < x.cols - r; ++j) {
+            const double a = pmx[j], b = pmy[j];
+            const double sxx = pxx[j] - a * a, syy = pyy[j] - b * b, sxy = pxy[j] - a * b;
+            sum += ((2 * a * b + c1) * (2 * sxy + c2)) / ((a * a + b * b + c1) * (sxx + syy + c2));
+        }
+    }
+    return sum / (double(x.rows - 2 * r) * double(x.cols - 2 * r));
 }
 
 }  // namespace
@@ -78,8 +80,8 @@ double ssim(const cv::Mat& reference, const cv::Mat& approximation) {
     double sum = 0;
     for (std::size_t k = 0; k < a.size(); ++k) {
         cv::Mat x, y;
-        a[k].convertTo(x, CV_64F);
-        b[k].convertTo(y, CV_64F);
+        a[k].convertTo(x, CV_32F);
+        b[k].convertTo(y, CV_32F);
         sum += ssimChannel(x, y);
     }
     return sum / double(a.size());

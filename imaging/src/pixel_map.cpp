@@ -28,6 +28,27 @@ void rebuildTrianglePixelLists(PixelMap& map, std::size_t triangleCount) {
     map.uncovered = map.triangle.size() - map.pixels.size();
 }
 
+namespace {
+
+/// The x range [lo, hi] where the horizontal line at height y meets triangle abc (lo > hi when
+/// it misses it).
+void rowSpan(const core::Point2& a, const core::Point2& b, const core::Point2& c, double y, double& lo, double& hi) {
+    lo = 1e300, hi = -1e300;
+    const core::Point2* e[3][2] = {{&a, &b}, {&b, &c}, {&c, &a}};
+    for (const auto& pq : e) {
+        const core::Point2 &p = *pq[0], &q = *pq[1];
+        if (y < std::min(p.y(), q.y()) || y > std::max(p.y(), q.y())) continue;
+        if (p.y() == q.y()) {
+            lo = std::min({lo, p.x(), q.x()}), hi = std::max({hi, p.x(), q.x()});
+            continue;
+        }
+        const double x = p.x() + (y - p.y()) * (q.x() - p.x()) / (q.y() - p.y());
+        lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+}
+
+}  // namespace
+
 PixelMap rasterizeMesh(const core::TriMesh& mesh, int width, int height) {
     if (width < 1 || height < 1)
         throw core::InputError("rasterizeMesh: image size must be positive, got " + std::to_string(width) + " x " +
@@ -52,8 +73,13 @@ PixelMap rasterizeMesh(const core::TriMesh& mesh, int width, int height) {
         const int x1 = std::min(width - 1, int(std::floor(std::max({a.x(), b.x(), c.x()}) + 1e-9)));
         const int y0 = std::max(0, int(std::ceil(std::min({a.y(), b.y(), c.y()}) - 1e-9)));
         const int y1 = std::min(height - 1, int(std::floor(std::max({a.y(), b.y(), c.y()}) + 1e-9)));
-        for (int y = y0; y <= y1; ++y)
-            for (int x = x0; x <= x1; ++x) {
+        for (int y = y0; y <= y1; ++y) {
+            // scanline: only the pixels near the row's span get the exact inside test
+            double lo, hi;
+            rowSpan(a, b, c, std::clamp(double(y), std::min({a.y(), b.y(), c.y()}), std::max({a.y(), b.y(), c.y()})),
+                    lo, hi);
+            const int xs = std::max(x0, int(std::floor(lo)) - 1), xe = std::min(x1, int(std::ceil(hi)) + 1);
+            for (int x = xs; x <= xe; ++x) {
                 const std::size_t p = std::size_t(y) * std::size_t(width) + std::size_t(x);
                 if (map.triangle[p] >= 0) continue;
                 const auto w = barycentric(a, b, c, core::Point2(x, y));
@@ -61,6 +87,7 @@ PixelMap rasterizeMesh(const core::TriMesh& mesh, int width, int height) {
                 map.triangle[p] = std::int32_t(t);
                 map.weights[p] = {float(w[0]), float(w[1]), float(w[2])};
             }
+        }
     }
     rebuildTrianglePixelLists(map, mesh.triangles.size());
     return map;

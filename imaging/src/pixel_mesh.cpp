@@ -43,6 +43,57 @@ PixelMesh::PixelMesh(const core::TriMesh& mesh, const PixelMap& map, const Image
     pix_.resize(tri_.size());
     for (std::size_t t = 0; t < tri_.size(); ++t)
         pix_[t].assign(map.pixels.begin() + map.start[t], map.pixels.begin() + map.start[t + 1]);
+    err_.resize(tri_.size());
+    for (int t = 0; t < int(tri_.size()); ++t) err_[std::size_t(t)] = computeError(t);
+}
+
+bool PixelMesh::plane(int t, double (*c)[3]) const {
+    const auto& tr = tri_[std::size_t(t)];
+    const core::Point2 &a = pos_[tr[0]], &b = pos_[tr[1]], &q = pos_[tr[2]];
+    const double d = core::orient2d(a, b, q);
+    if (!(d != 0)) return false;
+    const std::size_t ch = std::size_t(image_.channels);
+    const double bx = b.x() - a.x(), by = b.y() - a.y(), cx = q.x() - a.x(), cy = q.y() - a.y();
+    for (std::size_t k = 0; k < ch; ++k) {
+        const double fa = values_[std::size_t(tr[0]) * ch + k], fb = values_[std::size_t(tr[1]) * ch + k] - fa,
+                     fc = values_[std::size_t(tr[2]) * ch + k] - fa;
+        const double gx = (fb * cy - fc * by) / d, gy = (fc * bx - fb * cx) / d;
+        c[k][0] = fa - gx * a.x() - gy * a.y(), c[k][1] = gx, c[k][2] = gy;
+    }
+    return true;
+}
+
+double PixelMesh::computeError(int t) const {
+    double c[4][3];
+    if (!plane(t, c)) {
+        double e = 0;
+        for (std::uint32_t p : pix_[std::size_t(t)]) e += pixelError(long(p), t);
+        return e;
+    }
+    const std::size_t ch = std::size_t(image_.channels);
+    const int w = image_.width;
+    double e = 0;
+    for (std::uint32_t p : pix_[std::size_t(t)]) {
+        const double x = double(p % std::uint32_t(w)), y = double(p / std::uint32_t(w));
+        const float* px = &image_.data[std::size_t(p) * ch];
+        for (std::size_t k = 0; k < ch; ++k) {
+            const double r = c[k][0] + c[k][1] * x + c[k][2] * y - px[k];
+            e += r * r;
+        }
+    }
+    return e;
+}
+
+double PixelMesh::totalError() const {
+    double e = 0;
+    for (double x : err_) e += x;
+    return e;
+}
+
+std::size_t PixelMesh::coveredPixels() const {
+    std::size_t n = 0;
+    for (const auto& l : pix_) n += l.size();
+    return n;
 }
 
 double PixelMesh::pixelError(long p, int t) const {
@@ -56,12 +107,6 @@ double PixelMesh::pixelError(long p, int t) const {
         const double d = f - image_.data[std::size_t(p) * ch + k];
         e += d * d;
     }
-    return e;
-}
-
-double PixelMesh::triangleError(int t) const {
-    double e = 0;
-    for (std::uint32_t p : pix_[std::size_t(t)]) e += pixelError(long(p), t);
     return e;
 }
 
@@ -99,22 +144,37 @@ double PixelMesh::tryFlip(int t, int k, double minGain, double minDoubleArea) {
         core::orient2d(pos_[d], pos_[b], pos_[c]) < minDoubleArea)
         return 0;
     // the edge c-d must not exist already (it cannot in a valid planar mesh with a convex quad)
-    const double before = triangleError(t) + triangleError(u);
+    const double before = err_[std::size_t(t)] + err_[std::size_t(u)];
     const int nca = nbr_[t][(k + 2) % 3], nbc = nbr_[t][(k + 1) % 3];
     const int nad = nbr_[u][(m + 1) % 3], ndb = nbr_[u][(m + 2) % 3];
     const std::array<int, 3> oldT = tri_[t], oldU = tri_[u];
     tri_[t] = {a, d, c};
     tri_[u] = {d, b, c};
-    std::vector<std::uint32_t> pt, pu;
-    double after = 0;
-    const int cands[2] = {t, u};
-    for (const auto* list : {&pix_[t], &pix_[u]})
-        for (std::uint32_t p : *list) {
-            const int o = owner(long(p), cands, 2);
-            (o == t ? pt : pu).push_back(p);
-            after += pixelError(long(p), o);
+    double pt[4][3], pu[4][3];
+    plane(t, pt), plane(u, pu);
+    // a pixel goes to t = (a, d, c) when it is on a's side of the new edge d -> c (ties to t)
+    const core::Point2 &pd = pos_[d], &pc = pos_[c];
+    const std::size_t ch = std::size_t(image_.channels);
+    const std::uint32_t w = std::uint32_t(image_.width);
+    const double limit = before - minGain;
+    double et = 0, eu = 0;
+    bool loses = false;  // the error already reached the limit: no gain (pixel errors are >= 0)
+    for (const auto* list : {&pix_[t], &pix_[u]}) {
+        for (std::size_t i = 0; i < list->size() && !loses; ++i) {
+            const std::uint32_t p = (*list)[i];
+            const core::Point2 q(double(p % w), double(p / w));
+            const auto& pl = core::orient2d(pd, pc, q) >= 0 ? pt : pu;
+            const float* px = &image_.data[std::size_t(p) * ch];
+            double e = 0;
+            for (std::size_t j = 0; j < ch; ++j) {
+                const double r = pl[j][0] + pl[j][1] * q.x() + pl[j][2] * q.y() - px[j];
+                e += r * r;
+            }
+            (&pl == &pt ? et : eu) += e;
+            loses = et + eu >= limit;
         }
-    if (before - after <= minGain) {
+    }
+    if (loses) {
         tri_[t] = oldT, tri_[u] = oldU;
         return 0;
     }
@@ -122,8 +182,15 @@ double PixelMesh::tryFlip(int t, int k, double minGain, double minDoubleArea) {
     nbr_[u] = {ndb, t, nbc};
     replaceNeighbour(nad, a, d, t);
     replaceNeighbour(nbc, b, c, u);
-    pix_[t] = std::move(pt), pix_[u] = std::move(pu);
-    return before - after;
+    scratchT_.clear(), scratchU_.clear();
+    for (const auto* list : {&pix_[t], &pix_[u]})
+        for (std::uint32_t p : *list)
+            (core::orient2d(pd, pc, core::Point2(double(p % w), double(p / w))) >= 0 ? scratchT_ : scratchU_)
+                .push_back(p);
+    pix_[t].assign(scratchT_.begin(), scratchT_.end());
+    pix_[u].assign(scratchU_.begin(), scratchU_.end());
+    err_[std::size_t(t)] = et, err_[std::size_t(u)] = eu;
+    return before - (et + eu);
 }
 
 void PixelMesh::pushEdges(int t, std::vector<std::array<int, 2>>& queue) const {
@@ -158,15 +225,24 @@ std::size_t PixelMesh::flipSweep(std::vector<std::array<int, 2>> queue, double m
 
 long PixelMesh::worstInteriorPixel(int t, double minDoubleArea) const {
     const auto& tr = tri_[std::size_t(t)];
+    double c[4][3];
+    if (!plane(t, c)) return -1;
+    const std::size_t ch = std::size_t(image_.channels);
     long best = -1;
     double bestErr = 0;
     for (std::uint32_t p : pix_[std::size_t(t)]) {
         const core::Point2 q = pixelPoint(long(p), image_.width);
+        const float* px = &image_.data[std::size_t(p) * ch];
+        double e = 0;
+        for (std::size_t k = 0; k < ch; ++k) {
+            const double r = c[k][0] + c[k][1] * q.x() + c[k][2] * q.y() - px[k];
+            e += r * r;
+        }
+        if (!(e > bestErr)) continue;
         if (core::orient2d(pos_[tr[0]], pos_[tr[1]], q) < minDoubleArea ||
             core::orient2d(pos_[tr[1]], pos_[tr[2]], q) < minDoubleArea ||
             core::orient2d(pos_[tr[2]], pos_[tr[0]], q) < minDoubleArea)
             continue;
-        const double e = pixelError(long(p), t);
         if (e > bestErr) bestErr = e, best = long(p);
     }
     return best;
@@ -194,11 +270,14 @@ int PixelMesh::splitAtPixel(int t, long pixel) {
     pix_.emplace_back();
     const int cands[3] = {t, t1, t2};
     for (std::uint32_t p : old) pix_[std::size_t(owner(long(p), cands, 3))].push_back(p);
+    err_.resize(tri_.size());
+    for (int x : cands) err_[std::size_t(x)] = computeError(x);
     lastSplit_ = {t, t1, t2};
     return v;
 }
 
 void PixelMesh::buildStars() {
+    trial_.v = -1;
     starStart_.assign(pos_.size() + 1, 0);
     for (const auto& tr : tri_)
         for (int v : tr) ++starStart_[std::size_t(v) + 1];
@@ -213,6 +292,9 @@ double PixelMesh::starErrorAt(int v, core::Point2 q, double minDoubleArea, bool 
     const std::uint32_t* s = star_.data() + starStart_[std::size_t(v)];
     const int n = int(starStart_[std::size_t(v) + 1] - starStart_[std::size_t(v)]);
     if (n == 0 || n > 64) return std::numeric_limits<double>::infinity();
+    const std::size_t ch = std::size_t(image_.channels);
+    if (commit && trial_.v == v && trial_.q == q) return commitTrial(v, q, interpolate);
+    trial_.v = -1;
     const core::Point2 old = pos_[std::size_t(v)];
     pos_[std::size_t(v)] = q;
     int cands[64];
@@ -224,7 +306,6 @@ double PixelMesh::starErrorAt(int v, core::Point2 q, double minDoubleArea, bool 
             return std::numeric_limits<double>::infinity();
         }
     }
-    const std::size_t ch = std::size_t(image_.channels);
     double oldValues[4] = {0, 0, 0, 0};
     for (std::size_t k = 0; k < ch; ++k) {
         oldValues[k] = values_[std::size_t(v) * ch + k];
@@ -257,16 +338,28 @@ double PixelMesh::starErrorAt(int v, core::Point2 q, double minDoubleArea, bool 
     double err = see;
     if (shift)
         for (std::size_t k = 0; k < ch; ++k) err -= swe[k] * swe[k] / sww;
-    if (!commit) {
-        pos_[std::size_t(v)] = old;
-        for (std::size_t k = 0; k < ch; ++k) values_[std::size_t(v) * ch + k] = oldValues[k];
-        return err;
+    pos_[std::size_t(v)] = old;
+    for (std::size_t k = 0; k < ch; ++k) {
+        values_[std::size_t(v) * ch + k] = oldValues[k];
+        trial_.shift[k] = shift ? swe[k] / sww : 0.0;
     }
+    trial_.v = v, trial_.q = q, trial_.error = err;
+    return commit ? commitTrial(v, q, interpolate) : err;
+}
+
+double PixelMesh::commitTrial(int v, core::Point2 q, bool interpolate) {
+    const std::uint32_t* s = star_.data() + starStart_[std::size_t(v)];
+    const int n = int(starStart_[std::size_t(v) + 1] - starStart_[std::size_t(v)]);
+    const std::size_t ch = std::size_t(image_.channels);
+    pos_[std::size_t(v)] = q;
+    for (std::size_t k = 0; k < ch; ++k)
+        values_[std::size_t(v) * ch + k] = interpolate ? sampleBilinear(image_, q.x(), q.y(), int(k))
+                                                       : values_[std::size_t(v) * ch + k] - trial_.shift[k];
     for (int i = 0; i < n; ++i) pix_[s[i]].clear();
     for (std::size_t i = 0; i < scratchPix_.size(); ++i) pix_[std::size_t(scratchOwner_[i])].push_back(scratchPix_[i]);
-    if (shift)
-        for (std::size_t k = 0; k < ch; ++k) values_[std::size_t(v) * ch + k] -= swe[k] / sww;
-    return err;
+    for (int i = 0; i < n; ++i) err_[s[i]] = computeError(int(s[i]));
+    trial_.v = -1;
+    return trial_.error;
 }
 
 core::Point2 PixelMesh::starGradient(int v, double& error) const {
@@ -278,7 +371,7 @@ core::Point2 PixelMesh::starGradient(int v, double& error) const {
         const core::Point2 &a = pos_[tr[0]], &b = pos_[tr[1]], &c = pos_[tr[2]];
         const double d = core::orient2d(a, b, c);
         if (!(d > 0)) {
-            error += triangleError(int(star_[i]));
+            error += err_[star_[i]];
             continue;
         }
         const int iv = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;

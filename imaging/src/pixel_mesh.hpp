@@ -6,6 +6,7 @@
 /// triangulation).
 
 #include "riemesh/core/trimesh.hpp"
+#include "riemesh/imaging/approximation.hpp"
 #include "riemesh/imaging/image_values.hpp"
 #include "riemesh/imaging/pixel_map.hpp"
 
@@ -25,8 +26,17 @@ public:
     const std::vector<double>& values() const { return values_; }
     void setValues(std::vector<double> v) { values_ = std::move(v); }
 
-    /// Squared error of triangle t's pixels (summed over channels).
-    double triangleError(int t) const;
+    /// Squared error of triangle t's pixels (summed over channels), as cached (current after
+    /// every edit and refit).
+    double triangleError(int t) const { return err_[std::size_t(t)]; }
+    /// Sum of triangleError over all triangles.
+    double totalError() const;
+    /// Pixels held by the triangles.
+    std::size_t coveredPixels() const;
+    /// Fits the vertex values anew (least squares: conjugate gradients started from the current
+    /// values; interpolation: the image at each vertex) and refreshes the cached errors; returns
+    /// the mean squared error over covered pixels and channels.
+    double refit(const FitOptions& fit);
     /// Flips the edge k of triangle t (corner k to k+1) when the quad is convex, both new triangles
     /// have twice-area >= minDoubleArea and the squared error drops by more than minGain.
     /// Returns the error decrease (0 when not flipped).
@@ -65,6 +75,13 @@ public:
     void toPixelMap(PixelMap& map) const;
 
 private:
+    /// The PL function of triangle t on channel k as a plane c[0] + c[1] x + c[2] y; false for a
+    /// degenerate triangle.
+    bool plane(int t, double (*c)[3]) const;
+    /// Squared error of triangle t's pixels, computed.
+    double computeError(int t) const;
+    /// Least-squares values by preconditioned conjugate gradients from the current ones.
+    void leastSquares(double regularisation);
     double pixelError(long p, int t) const;
     /// Index of the triangle among `cands` that contains pixel p (the best one numerically).
     int owner(long p, const int* cands, int n) const;
@@ -75,6 +92,8 @@ private:
     /// the pixel lists and the values are applied. With interpolate, v's values are the image's
     /// samples at q (no optimal shift).
     double starErrorAt(int v, core::Point2 q, double minDoubleArea, bool interpolate, bool commit);
+    /// Applies the last starErrorAt trial (v at q): position, values, pixel lists, errors.
+    double commitTrial(int v, core::Point2 q, bool interpolate);
     /// Gradient of the star's squared error with respect to v's position (values fixed); the
     /// error itself goes to `error`.
     core::Point2 starGradient(int v, double& error) const;
@@ -85,10 +104,18 @@ private:
     std::vector<std::array<int, 3>> nbr_;  ///< nbr_[t][k]: triangle across edge (corner k, corner k+1), -1 = boundary
     std::vector<std::vector<std::uint32_t>> pix_;
     std::vector<double> values_;
+    std::vector<double> err_;  ///< cached triangle errors
     std::array<int, 3> lastSplit_{-1, -1, -1};
     std::vector<std::uint32_t> starStart_, star_;  ///< CSR: triangles around each vertex (buildStars)
     std::vector<std::uint32_t> scratchPix_;        ///< star pixels during a relocation trial
     std::vector<int> scratchOwner_;                ///< their triangles
+    struct Trial {
+        int v = -1;                      ///< vertex of the last relocation trial, -1 = none
+        core::Point2 q{0, 0};            ///< its position
+        double shift[4] = {0, 0, 0, 0};  ///< optimal change of its values
+        double error = 0;                ///< star error there
+    } trial_;                            ///< the last starErrorAt trial, so that committing it costs no second pass
+    std::vector<std::uint32_t> scratchT_, scratchU_;  ///< pixel lists of a flip being committed
 };
 
 }  // namespace riemesh::imaging::detail

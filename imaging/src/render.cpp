@@ -8,28 +8,42 @@
 
 namespace riemesh::imaging {
 
-ImageValues renderPiecewiseLinear(const core::TriMesh& mesh, const PixelMap& map, const std::vector<double>& values,
-                                  int channels, float background) {
-    if (channels < 1 || values.size() != mesh.vertices.size() * std::size_t(channels))
+namespace {
+
+void checkValues(const core::TriMesh& mesh, const std::vector<double>& values, int channels) {
+    if (channels < 1 || channels > 4 || values.size() != mesh.vertices.size() * std::size_t(channels))
         throw core::InputError("renderPiecewiseLinear: " + std::to_string(values.size()) + " values for " +
                                std::to_string(mesh.vertices.size()) + " vertices and " + std::to_string(channels) +
                                " channels");
+}
+
+}  // namespace
+
+ImageValues renderPiecewiseLinear(const core::TriMesh& mesh, const PixelMap& map, const std::vector<double>& values,
+                                  int channels, float background) {
+    checkValues(mesh, values, channels);
     ImageValues out;
     out.width = map.width;
     out.height = map.height;
     out.channels = channels;
     out.data.assign(out.pixelCount() * std::size_t(channels), background);
     const std::size_t ch = std::size_t(channels);
-    for (std::size_t p = 0; p < map.triangle.size(); ++p) {
-        const std::int32_t t = map.triangle[p];
-        if (t < 0) continue;
-        const auto& tri = mesh.triangles[std::size_t(t)];
-        const auto& w = map.weights[p];
+    forEachPlValue(mesh, map, values, ch, [&](std::size_t p, const double* f) {
+        for (std::size_t k = 0; k < ch; ++k) out.data[p * ch + k] = float(f[k]);
+    });
+    return out;
+}
+
+cv::Mat renderPiecewiseLinear8(const core::TriMesh& mesh, const PixelMap& map, const std::vector<double>& values,
+                               int channels) {
+    checkValues(mesh, values, channels);
+    cv::Mat out = cv::Mat::zeros(map.height, map.width, CV_8UC(channels));
+    const std::size_t ch = std::size_t(channels);
+    unsigned char* px = out.ptr<unsigned char>(0);  // continuous: freshly allocated
+    forEachPlValue(mesh, map, values, ch, [&](std::size_t p, const double* f) {
         for (std::size_t k = 0; k < ch; ++k)
-            out.data[p * ch + k] =
-                float(w[0] * values[std::size_t(tri[0]) * ch + k] + w[1] * values[std::size_t(tri[1]) * ch + k] +
-                      w[2] * values[std::size_t(tri[2]) * ch + k]);
-    }
+            px[p * ch + k] = static_cast<unsigned char>(std::clamp(std::round(float(f[k])), 0.0f, 255.0f));
+    });
     return out;
 }
 
@@ -38,7 +52,7 @@ cv::Mat renderMesh(const core::TriMesh& mesh, int width, int height) {
         throw core::InputError("renderMesh: the mesh needs 1 or 3 attributes per vertex (grey or BGR), it has " +
                                std::to_string(mesh.attributeCount));
     const PixelMap map = rasterizeMesh(mesh, width, height);
-    return toMat8(renderPiecewiseLinear(mesh, map, mesh.attributes, mesh.attributeCount));
+    return renderPiecewiseLinear8(mesh, map, mesh.attributes, mesh.attributeCount);
 }
 
 std::vector<std::string> flatTriangleColours(const core::TriMesh& mesh, const std::vector<double>& values,

@@ -32,6 +32,26 @@ TEST(DataDependent, FlipsAndInsertionLowerTheErrorAndKeepTheMeshValid) {
     EXPECT_NEAR(area, 63.0 * 63.0, 1e-6);
 }
 
+// The improvement's own fit (conjugate gradients on the pixel lists) reaches the direct
+// solver's least-squares optimum.
+TEST(DataDependent, IterativeFitMatchesTheDirectSolve) {
+    imaging::ImageValues img;
+    img.width = 48, img.height = 40, img.channels = 3;
+    img.data.resize(48 * 40 * 3);
+    for (int r = 0; r < 40; ++r)
+        for (int c = 0; c < 48; ++c)
+            for (int k = 0; k < 3; ++k) img.at(r, c, k) = float((c * c + 3 * r * (k + 1) + 17 * ((r * c) % 7)) % 256);
+    const core::TriMesh grid = imaging::rectangleGridMesh(48, 40, 7, 6);
+    imaging::DataDependentOptions o;
+    o.flipRounds = 0;
+    const auto r = imaging::improveForImage(grid, img, o);
+    const imaging::FitResult direct = imaging::fitVertexValues(grid, imaging::rasterizeMesh(grid, 48, 40), img);
+    EXPECT_NEAR(r.mseHistory.front(), direct.mse, 1e-9 * direct.mse);
+    EXPECT_NEAR(r.fit.mse, direct.mse, 1e-9 * direct.mse);
+    ASSERT_EQ(r.fit.values.size(), direct.values.size());
+    for (std::size_t i = 0; i < direct.values.size(); ++i) EXPECT_NEAR(r.fit.values[i], direct.values[i], 1e-3);
+}
+
 TEST(DataDependent, NoRoundsKeepsTheMesh) {
     imaging::ImageValues img;
     img.width = 20, img.height = 20, img.channels = 3;

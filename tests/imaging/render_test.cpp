@@ -27,6 +27,18 @@ TEST(Render, RampRenderedAtInputSize) {
         }
 }
 
+TEST(Render, EightBitRenderingIsTheRoundedFloatRendering) {
+    core::TriMesh m = imaging::rectangleGridMesh(23, 17, 5, 4);
+    std::vector<double> values;
+    for (std::size_t v = 0; v < m.vertices.size(); ++v)
+        for (int k = 0; k < 3; ++k) values.push_back(double((v * 37 + std::size_t(k) * 91) % 300) - 20.0);
+    const imaging::PixelMap map = imaging::rasterizeMesh(m, 23, 17);
+    const cv::Mat direct = imaging::renderPiecewiseLinear8(m, map, values, 3);
+    const cv::Mat viaFloat = imaging::toMat8(imaging::renderPiecewiseLinear(m, map, values, 3));
+    ASSERT_EQ(direct.type(), viaFloat.type());
+    EXPECT_EQ(cv::norm(direct, viaFloat, cv::NORM_INF), 0.0);
+}
+
 TEST(Render, FlatColoursAreMeanCornerValues) {
     core::TriMesh m;
     m.vertices = {{0, 0}, {1, 0}, {0, 1}};

@@ -50,6 +50,7 @@ enum class DataDependentStop {
 
 struct DataDependentResult {
     core::TriMesh mesh;        ///< improved mesh; attributes = fitted values (channels per vertex)
+    PixelMap map;              ///< the improved mesh's pixels (for rendering it)
     FitResult fit;             ///< final values and error
     std::size_t flips = 0;     ///< accepted flips, all rounds and batches
     std::size_t inserted = 0;  ///< vertices inserted

@@ -44,6 +44,24 @@ struct PixelMap {
 /// Throws core::InputError for a non-positive size or a triangle with an out-of-range vertex.
 PixelMap rasterizeMesh(const core::TriMesh& mesh, int width, int height);
 
+/// Calls fn(p, f) for every covered pixel p (row-major index), f[k] = the PL value with vertex
+/// values `values` (vertex-major, ch <= 4 per vertex) at p on channel k, k < ch.
+template <class F>
+void forEachPlValue(const core::TriMesh& mesh, const PixelMap& map, const std::vector<double>& values, std::size_t ch,
+                    F&& fn) {
+    double f[4];
+    for (std::size_t p = 0; p < map.triangle.size(); ++p) {
+        const std::int32_t t = map.triangle[p];
+        if (t < 0) continue;
+        const auto& tri = mesh.triangles[std::size_t(t)];
+        const auto& w = map.weights[p];
+        for (std::size_t k = 0; k < ch; ++k)
+            f[k] = w[0] * values[std::size_t(tri[0]) * ch + k] + w[1] * values[std::size_t(tri[1]) * ch + k] +
+                   w[2] * values[std::size_t(tri[2]) * ch + k];
+        fn(p, static_cast<const double*>(f));
+    }
+}
+
 /// Recomputes the CSR lists (start, pixels) from `triangle` (after local edits).
 void rebuildTrianglePixelLists(PixelMap& map, std::size_t triangleCount);
 

@@ -1,0 +1,131 @@
+/// \file pixel_fit.cpp
+/// PixelMesh::refit: the vertex values of the editable mesh fitted again after each edit batch.
+/// The least-squares normal equations (per-triangle 3 x 3 blocks of sum w_a w_b over the
+/// triangle's pixels, plus the Tikhonov term of approximation.hpp) are solved by conjugate
+/// gradients with a Jacobi preconditioner, started from the current values: after a batch of
+/// local edits most values are already close, so a few iterations reach the tolerance where a
+/// factorisation would start from scratch.
+
+#include "pixel_mesh.hpp"
+
+#include "riemesh/core/internal/predicates.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace riemesh::imaging::detail {
+
+namespace {
+
+/// Relative residual at which conjugate gradients stop (per channel, 2-norm).
+constexpr double kTolerance = 1e-7;
+constexpr int kMaxIterations = 1000;
+
+/// Symmetric 3 x 3 block of one triangle: m00 m01 m02 m11 m12 m22.
+using Block = std::array<double, 6>;
+
+/// y = A x for one channel (x, y strided by `ch`, channel k).
+void multiply(const std::vector<std::array<int, 3>>& tri, const std::vector<Block>& blocks, double lambda,
+              const std::vector<double>& x, std::vector<double>& y) {
+    for (std::size_t i = 0; i < x.size(); ++i) y[i] = lambda * x[i];
+    for (std::size_t t = 0; t < tri.size(); ++t) {
+        const Block& m = blocks[t];
+        const auto& v = tri[t];
+        const double x0 = x[std::size_t(v[0])], x1 = x[std::size_t(v[1])], x2 = x[std::size_t(v[2])];
+        y[std::size_t(v[0])] += m[0] * x0 + m[1] * x1 + m[2] * x2;
+        y[std::size_t(v[1])] += m[1] * x0 + m[3] * x1 + m[4] * x2;
+        y[std::size_t(v[2])] += m[2] * x0 + m[4] * x1 + m[5] * x2;
+    }
+}
+
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+    double s = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+    return s;
+}
+
+/// Preconditioned conjugate gradients for A x = b from the given x.
+void conjugateGradients(const std::vector<std::array<int, 3>>& tri, const std::vector<Block>& blocks, double lambda,
+                        const std::vector<double>& diag, const std::vector<double>& b, std::vector<double>& x) {
+    const std::size_t n = x.size();
+    std::vector<double> r(n), z(n), p(n), q(n);
+    multiply(tri, blocks, lambda, x, q);
+    for (std::size_t i = 0; i < n; ++i) r[i] = b[i] - q[i];
+    const double stop = kTolerance * kTolerance * std::max(dot(b, b), 1e-300);
+    for (std::size_t i = 0; i < n; ++i) z[i] = r[i] / diag[i];
+    p = z;
+    double rz = dot(r, z);
+    for (int it = 0; it < kMaxIterations && dot(r, r) > stop; ++it) {
+        multiply(tri, blocks, lambda, p, q);
+        const double pq = dot(p, q);
+        if (!(pq > 0)) break;
+        const double alpha = rz / pq;
+        for (std::size_t i = 0; i < n; ++i) x[i] += alpha * p[i], r[i] -= alpha * q[i];
+        for (std::size_t i = 0; i < n; ++i) z[i] = r[i] / diag[i];
+        const double rzNext = dot(r, z);
+        const double beta = rzNext / rz;
+        rz = rzNext;
+        for (std::size_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
+    }
+}
+
+}  // namespace
+
+void PixelMesh::leastSquares(double regularisation) {
+    const std::size_t nv = pos_.size(), ch = std::size_t(image_.channels);
+    const std::uint32_t w = std::uint32_t(image_.width);
+    std::vector<Block> blocks(tri_.size(), Block{});
+    std::vector<double> rhs(nv * ch, 0.0), diag(nv, 0.0);
+    for (std::size_t t = 0; t < tri_.size(); ++t) {
+        const auto& tr = tri_[t];
+        const core::Point2 &a = pos_[tr[0]], &b = pos_[tr[1]], &c = pos_[tr[2]];
+        const double d = core::orient2d(a, b, c);
+        if (pix_[t].empty() || !(d != 0)) continue;
+        // barycentric weights as affine functions: w1 = orient(a, p, c) / d, w2 = orient(a, b, p) / d
+        const double bx = b.x() - a.x(), by = b.y() - a.y(), cx = c.x() - a.x(), cy = c.y() - a.y();
+        const double w1x = cy / d, w1y = -cx / d, w2x = -by / d, w2y = bx / d;
+        Block m{};
+        double r[3][4] = {};
+        for (std::uint32_t p : pix_[t]) {
+            const double px = double(p % w) - a.x(), py = double(p / w) - a.y();
+            const double w1 = w1x * px + w1y * py, w2 = w2x * px + w2y * py, w0 = 1 - w1 - w2;
+            m[0] += w0 * w0, m[1] += w0 * w1, m[2] += w0 * w2, m[3] += w1 * w1, m[4] += w1 * w2, m[5] += w2 * w2;
+            const float* iv = &image_.data[std::size_t(p) * ch];
+            for (std::size_t k = 0; k < ch; ++k) r[0][k] += w0 * iv[k], r[1][k] += w1 * iv[k], r[2][k] += w2 * iv[k];
+        }
+        blocks[t] = m;
+        diag[std::size_t(tr[0])] += m[0], diag[std::size_t(tr[1])] += m[3], diag[std::size_t(tr[2])] += m[5];
+        for (int j = 0; j < 3; ++j)
+            for (std::size_t k = 0; k < ch; ++k) rhs[std::size_t(tr[j]) * ch + k] += r[j][k];
+    }
+    double diagSum = 0;
+    for (double x : diag) diagSum += x;
+    const double meanDiag = nv > 0 ? std::max(diagSum / double(nv), 1e-12) : 1.0;
+    const double lambda = std::max(regularisation, 1e-12) * meanDiag;
+    for (double& x : diag) x += lambda;
+    std::vector<double> b(nv), x(nv);
+    for (std::size_t k = 0; k < ch; ++k) {
+        for (std::size_t v = 0; v < nv; ++v) {
+            b[v] = rhs[v * ch + k] + lambda * sampleBilinear(image_, pos_[v].x(), pos_[v].y(), int(k));
+            x[v] = values_[v * ch + k];
+        }
+        conjugateGradients(tri_, blocks, lambda, diag, b, x);
+        for (std::size_t v = 0; v < nv; ++v) values_[v * ch + k] = x[v];
+    }
+}
+
+double PixelMesh::refit(const FitOptions& fit) {
+    const std::size_t ch = std::size_t(image_.channels);
+    if (fit.method == FitMethod::LeastSquares) {
+        leastSquares(fit.regularisation);
+    } else {
+        for (std::size_t v = 0; v < pos_.size(); ++v)
+            for (std::size_t k = 0; k < ch; ++k)
+                values_[v * ch + k] = sampleBilinear(image_, pos_[v].x(), pos_[v].y(), int(k));
+    }
+    for (int t = 0; t < int(tri_.size()); ++t) err_[std::size_t(t)] = computeError(t);
+    const std::size_t n = coveredPixels();
+    return n ? totalError() / double(n * ch) : 0.0;
+}
+
+}  // namespace riemesh::imaging::detail
