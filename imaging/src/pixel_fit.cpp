@@ -73,30 +73,16 @@ void conjugateGradients(const std::vector<std::array<int, 3>>& tri, const std::v
 
 void PixelMesh::leastSquares(double regularisation) {
     const std::size_t nv = pos_.size(), ch = std::size_t(image_.channels);
-    const std::uint32_t w = std::uint32_t(image_.width);
     std::vector<Block> blocks(tri_.size(), Block{});
     std::vector<double> rhs(nv * ch, 0.0), diag(nv, 0.0);
     for (std::size_t t = 0; t < tri_.size(); ++t) {
+        const Moments& mo = mom_[t];
+        if (pix_[t].empty() || !mo.valid) continue;
         const auto& tr = tri_[t];
-        const core::Point2 &a = pos_[tr[0]], &b = pos_[tr[1]], &c = pos_[tr[2]];
-        const double d = core::orient2d(a, b, c);
-        if (pix_[t].empty() || !(d != 0)) continue;
-        // barycentric weights as affine functions: w1 = orient(a, p, c) / d, w2 = orient(a, b, p) / d
-        const double bx = b.x() - a.x(), by = b.y() - a.y(), cx = c.x() - a.x(), cy = c.y() - a.y();
-        const double w1x = cy / d, w1y = -cx / d, w2x = -by / d, w2y = bx / d;
-        Block m{};
-        double r[3][4] = {};
-        for (std::uint32_t p : pix_[t]) {
-            const double px = double(p % w) - a.x(), py = double(p / w) - a.y();
-            const double w1 = w1x * px + w1y * py, w2 = w2x * px + w2y * py, w0 = 1 - w1 - w2;
-            m[0] += w0 * w0, m[1] += w0 * w1, m[2] += w0 * w2, m[3] += w1 * w1, m[4] += w1 * w2, m[5] += w2 * w2;
-            const float* iv = &image_.data[std::size_t(p) * ch];
-            for (std::size_t k = 0; k < ch; ++k) r[0][k] += w0 * iv[k], r[1][k] += w1 * iv[k], r[2][k] += w2 * iv[k];
-        }
-        blocks[t] = m;
-        diag[std::size_t(tr[0])] += m[0], diag[std::size_t(tr[1])] += m[3], diag[std::size_t(tr[2])] += m[5];
+        std::copy(std::begin(mo.m), std::end(mo.m), blocks[t].begin());
+        diag[std::size_t(tr[0])] += mo.m[0], diag[std::size_t(tr[1])] += mo.m[3], diag[std::size_t(tr[2])] += mo.m[5];
         for (int j = 0; j < 3; ++j)
-            for (std::size_t k = 0; k < ch; ++k) rhs[std::size_t(tr[j]) * ch + k] += r[j][k];
+            for (std::size_t k = 0; k < ch; ++k) rhs[std::size_t(tr[j]) * ch + k] += mo.r[j][k];
     }
     double diagSum = 0;
     for (double x : diag) diagSum += x;
@@ -123,7 +109,7 @@ double PixelMesh::refit(const FitOptions& fit) {
             for (std::size_t k = 0; k < ch; ++k)
                 values_[v * ch + k] = sampleBilinear(image_, pos_[v].x(), pos_[v].y(), int(k));
     }
-    for (int t = 0; t < int(tri_.size()); ++t) err_[std::size_t(t)] = computeError(t);
+    for (int t = 0; t < int(tri_.size()); ++t) err_[std::size_t(t)] = momentError(t);
     const std::size_t n = coveredPixels();
     return n ? totalError() / double(n * ch) : 0.0;
 }

@@ -44,7 +44,8 @@ PixelMesh::PixelMesh(const core::TriMesh& mesh, const PixelMap& map, const Image
     for (std::size_t t = 0; t < tri_.size(); ++t)
         pix_[t].assign(map.pixels.begin() + map.start[t], map.pixels.begin() + map.start[t + 1]);
     err_.resize(tri_.size());
-    for (int t = 0; t < int(tri_.size()); ++t) err_[std::size_t(t)] = computeError(t);
+    mom_.resize(tri_.size());
+    for (int t = 0; t < int(tri_.size()); ++t) refresh(t);
 }
 
 bool PixelMesh::plane(int t, double (*c)[3]) const {
@@ -189,6 +190,7 @@ double PixelMesh::tryFlip(int t, int k, double minGain, double minDoubleArea) {
                 .push_back(p);
     pix_[t].assign(scratchT_.begin(), scratchT_.end());
     pix_[u].assign(scratchU_.begin(), scratchU_.end());
+    computeMoments(t), computeMoments(u);
     err_[std::size_t(t)] = et, err_[std::size_t(u)] = eu;
     return before - (et + eu);
 }
@@ -271,7 +273,8 @@ int PixelMesh::splitAtPixel(int t, long pixel) {
     const int cands[3] = {t, t1, t2};
     for (std::uint32_t p : old) pix_[std::size_t(owner(long(p), cands, 3))].push_back(p);
     err_.resize(tri_.size());
-    for (int x : cands) err_[std::size_t(x)] = computeError(x);
+    mom_.resize(tri_.size());
+    for (int x : cands) refresh(x);
     lastSplit_ = {t, t1, t2};
     return v;
 }
@@ -297,9 +300,7 @@ double PixelMesh::starErrorAt(int v, core::Point2 q, double minDoubleArea, bool 
     trial_.v = -1;
     const core::Point2 old = pos_[std::size_t(v)];
     pos_[std::size_t(v)] = q;
-    int cands[64];
     for (int i = 0; i < n; ++i) {
-        cands[i] = int(s[i]);
         const auto& tr = tri_[s[i]];
         if (core::orient2d(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]]) < minDoubleArea) {
             pos_[std::size_t(v)] = old;
@@ -311,28 +312,64 @@ double PixelMesh::starErrorAt(int v, core::Point2 q, double minDoubleArea, bool 
         oldValues[k] = values_[std::size_t(v) * ch + k];
         if (interpolate) values_[std::size_t(v) * ch + k] = sampleBilinear(image_, q.x(), q.y(), int(k));
     }
+    // per star triangle: barycentric weights and the PL function as affine functions of (x, y)
+    struct Affine {
+        double w[3][3];  ///< w_j = w[j][0] + w[j][1] x + w[j][2] y
+        double f[4][3];  ///< channel k: f[k][0] + f[k][1] x + f[k][2] y
+        int iv;          ///< corner of v
+    };
+    Affine af[64];
+    for (int i = 0; i < n; ++i) {
+        const auto& tr = tri_[s[i]];
+        const core::Point2 &a = pos_[tr[0]], &b = pos_[tr[1]], &c = pos_[tr[2]];
+        const double d = core::orient2d(a, b, c);
+        Affine& A = af[i];
+        A.w[1][1] = (c.y() - a.y()) / d, A.w[1][2] = -(c.x() - a.x()) / d;
+        A.w[2][1] = -(b.y() - a.y()) / d, A.w[2][2] = (b.x() - a.x()) / d;
+        for (int j = 1; j < 3; ++j) A.w[j][0] = -(a.x() * A.w[j][1] + a.y() * A.w[j][2]);
+        for (int j = 0; j < 3; ++j) A.w[0][j] = (j == 0 ? 1.0 : 0.0) - A.w[1][j] - A.w[2][j];
+        plane(int(s[i]), A.f);
+        A.iv = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
+    }
+    auto minWeight = [&](int i, double x, double y, double& wv) {
+        const Affine& A = af[i];
+        const double w0 = A.w[0][0] + A.w[0][1] * x + A.w[0][2] * y, w1 = A.w[1][0] + A.w[1][1] * x + A.w[1][2] * y;
+        const double w2 = 1 - w0 - w1;
+        wv = A.iv == 0 ? w0 : A.iv == 1 ? w1 : w2;
+        return std::min({w0, w1, w2});
+    };
     double see = 0, sww = 0, swe[4] = {0, 0, 0, 0};
     scratchPix_.clear();
     scratchOwner_.clear();
+    const std::uint32_t width = std::uint32_t(image_.width);
     for (int i = 0; i < n; ++i) {
-        std::swap(cands[0], cands[i]);  // a pixel most likely stays in its triangle: test that one first
         for (std::uint32_t p : pix_[s[i]]) {
-            const int o = owner(long(p), cands, n);
+            const double x = double(p % width), y = double(p / width);
+            // a pixel most likely stays in its triangle: test that one first
+            double wv = 0;
+            int o = i;
+            double best = minWeight(i, x, y, wv);
+            if (best < -kInsideTolerance) {
+                for (int j = 0; j < n; ++j) {
+                    if (j == i) continue;
+                    double wj;
+                    const double m = minWeight(j, x, y, wj);
+                    if (m > best) best = m, o = j, wv = wj;
+                    if (m >= -kInsideTolerance) break;
+                }
+                if (o != i) minWeight(o, x, y, wv);
+            }
             scratchPix_.push_back(p);
-            scratchOwner_.push_back(o);
-            const auto& tr = tri_[std::size_t(o)];
-            const auto w = bary(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]], pixelPoint(long(p), image_.width));
-            const double wv = tr[0] == v ? w[0] : tr[1] == v ? w[1] : w[2];
+            scratchOwner_.push_back(int(s[o]));
             sww += wv * wv;
+            const Affine& A = af[o];
+            const float* px = &image_.data[std::size_t(p) * ch];
             for (std::size_t k = 0; k < ch; ++k) {
-                const double e = w[0] * values_[std::size_t(tr[0]) * ch + k] +
-                                 w[1] * values_[std::size_t(tr[1]) * ch + k] +
-                                 w[2] * values_[std::size_t(tr[2]) * ch + k] - image_.data[std::size_t(p) * ch + k];
+                const double e = A.f[k][0] + A.f[k][1] * x + A.f[k][2] * y - px[k];
                 see += e * e;
                 swe[k] += wv * e;
             }
         }
-        std::swap(cands[0], cands[i]);
     }
     const bool shift = !interpolate && sww > 1e-12;  // closed-form optimal change of v's values
     double err = see;
@@ -357,7 +394,7 @@ double PixelMesh::commitTrial(int v, core::Point2 q, bool interpolate) {
                                                        : values_[std::size_t(v) * ch + k] - trial_.shift[k];
     for (int i = 0; i < n; ++i) pix_[s[i]].clear();
     for (std::size_t i = 0; i < scratchPix_.size(); ++i) pix_[std::size_t(scratchOwner_[i])].push_back(scratchPix_[i]);
-    for (int i = 0; i < n; ++i) err_[s[i]] = computeError(int(s[i]));
+    for (int i = 0; i < n; ++i) refresh(int(s[i]));
     trial_.v = -1;
     return trial_.error;
 }
@@ -370,29 +407,72 @@ core::Point2 PixelMesh::starGradient(int v, double& error) const {
         const auto& tr = tri_[star_[i]];
         const core::Point2 &a = pos_[tr[0]], &b = pos_[tr[1]], &c = pos_[tr[2]];
         const double d = core::orient2d(a, b, c);
-        if (!(d > 0)) {
-            error += err_[star_[i]];
-            continue;
-        }
+        error += err_[star_[i]];
+        if (!(d > 0)) continue;
         const int iv = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
+        const Moments& mo = mom_[star_[i]];
+        const double mrow[3][3] = {
+            {mo.m[0], mo.m[1], mo.m[2]}, {mo.m[1], mo.m[3], mo.m[4]}, {mo.m[2], mo.m[4], mo.m[5]}};
         for (std::size_t k = 0; k < ch; ++k) {
             const double fa = values_[std::size_t(tr[0]) * ch + k], fb = values_[std::size_t(tr[1]) * ch + k],
                          fc = values_[std::size_t(tr[2]) * ch + k];
             // gradient of the linear function on the triangle
             const double fx = ((fb - fa) * (c.y() - a.y()) - (fc - fa) * (b.y() - a.y())) / d;
             const double fy = ((fc - fa) * (b.x() - a.x()) - (fb - fa) * (c.x() - a.x())) / d;
-            double se = 0;  // sum of e * w_v: d f(p) / d v = -w_v(p) grad f
-            for (std::uint32_t p : pix_[star_[i]]) {
-                const auto w = bary(a, b, c, pixelPoint(long(p), image_.width));
-                const double e = w[0] * fa + w[1] * fb + w[2] * fc - image_.data[std::size_t(p) * ch + k];
-                se += e * w[std::size_t(iv)];
-                error += e * e;
-            }
+            // sum over the pixels of e * w_v (d f(p) / d v = -w_v(p) grad f), from the moments
+            const double se = mrow[iv][0] * fa + mrow[iv][1] * fb + mrow[iv][2] * fc - mo.r[iv][k];
             gx -= 2 * se * fx;
             gy -= 2 * se * fy;
         }
     }
     return {gx, gy};
+}
+
+void PixelMesh::computeMoments(int t) {
+    Moments& mo = mom_[std::size_t(t)];
+    mo = Moments{};
+    const auto& tr = tri_[std::size_t(t)];
+    const core::Point2 &a = pos_[tr[0]], &b = pos_[tr[1]], &c = pos_[tr[2]];
+    const double d = core::orient2d(a, b, c);
+    mo.valid = d != 0;
+    if (!mo.valid) return;
+    const std::size_t ch = std::size_t(image_.channels);
+    const std::uint32_t w = std::uint32_t(image_.width);
+    // barycentric weights as affine functions: w1 = orient(a, p, c) / d, w2 = orient(a, b, p) / d
+    const double bx = b.x() - a.x(), by = b.y() - a.y(), cx = c.x() - a.x(), cy = c.y() - a.y();
+    const double w1x = cy / d, w1y = -cx / d, w2x = -by / d, w2y = bx / d;
+    for (std::uint32_t p : pix_[std::size_t(t)]) {
+        const double px = double(p % w) - a.x(), py = double(p / w) - a.y();
+        const double w1 = w1x * px + w1y * py, w2 = w2x * px + w2y * py, w0 = 1 - w1 - w2;
+        mo.m[0] += w0 * w0, mo.m[1] += w0 * w1, mo.m[2] += w0 * w2;
+        mo.m[3] += w1 * w1, mo.m[4] += w1 * w2, mo.m[5] += w2 * w2;
+        const float* iv = &image_.data[std::size_t(p) * ch];
+        for (std::size_t k = 0; k < ch; ++k) {
+            const double x = iv[k];
+            mo.r[0][k] += w0 * x, mo.r[1][k] += w1 * x, mo.r[2][k] += w2 * x;
+            mo.ii += x * x;
+        }
+    }
+}
+
+double PixelMesh::momentError(int t) const {
+    const Moments& mo = mom_[std::size_t(t)];
+    if (!mo.valid) return computeError(t);
+    const auto& tr = tri_[std::size_t(t)];
+    const std::size_t ch = std::size_t(image_.channels);
+    double e = mo.ii;
+    for (std::size_t k = 0; k < ch; ++k) {
+        const double x0 = values_[std::size_t(tr[0]) * ch + k], x1 = values_[std::size_t(tr[1]) * ch + k],
+                     x2 = values_[std::size_t(tr[2]) * ch + k];
+        e += x0 * (mo.m[0] * x0 + 2 * (mo.m[1] * x1 + mo.m[2] * x2)) + x1 * (mo.m[3] * x1 + 2 * mo.m[4] * x2) +
+             x2 * mo.m[5] * x2 - 2 * (x0 * mo.r[0][k] + x1 * mo.r[1][k] + x2 * mo.r[2][k]);
+    }
+    return std::max(e, 0.0);
+}
+
+void PixelMesh::refresh(int t) {
+    computeMoments(t);
+    err_[std::size_t(t)] = computeError(t);
 }
 
 double PixelMesh::relocateVertex(int v, double maxStepPx, double minGain, double minDoubleArea, bool interpolate) {

@@ -80,6 +80,12 @@ private:
     bool plane(int t, double (*c)[3]) const;
     /// Squared error of triangle t's pixels, computed.
     double computeError(int t) const;
+    /// The same from the cached moments (O(1); for refreshing after a refit).
+    double momentError(int t) const;
+    /// Recomputes the moments of triangle t from its pixels.
+    void computeMoments(int t);
+    /// computeMoments and the cached error of t.
+    void refresh(int t);
     /// Least-squares values by preconditioned conjugate gradients from the current ones.
     void leastSquares(double regularisation);
     double pixelError(long p, int t) const;
@@ -105,6 +111,15 @@ private:
     std::vector<std::vector<std::uint32_t>> pix_;
     std::vector<double> values_;
     std::vector<double> err_;  ///< cached triangle errors
+    /// Pixel sums of a triangle: m = sum w_a w_b (packed symmetric 00 01 02 11 12 22),
+    /// r[a][k] = sum w_a I_k, ii = sum over channels of I_k^2; valid = non-degenerate.
+    struct Moments {
+        double m[6] = {0, 0, 0, 0, 0, 0};
+        double r[3][4] = {};
+        double ii = 0;
+        bool valid = false;
+    };
+    std::vector<Moments> mom_;  ///< per triangle, current after every edit
     std::array<int, 3> lastSplit_{-1, -1, -1};
     std::vector<std::uint32_t> starStart_, star_;  ///< CSR: triangles around each vertex (buildStars)
     std::vector<std::uint32_t> scratchPix_;        ///< star pixels during a relocation trial
