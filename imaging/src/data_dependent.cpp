@@ -1,5 +1,6 @@
 #include "riemesh/imaging/data_dependent.hpp"
 
+#include "parallel.hpp"
 #include "pixel_mesh.hpp"
 
 #include <algorithm>
@@ -45,7 +46,8 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
     FitOptions interpolated = o.fit;
     interpolated.method = FitMethod::Interpolate;
     DataDependentResult r;
-    detail::PixelMesh pm(mesh, map, image, fitVertexValues(mesh, map, image, interpolated).values);
+    detail::PixelMesh pm(mesh, map, image, fitVertexValues(mesh, map, image, interpolated).values,
+                         detail::resolveThreads(o.threads));
     r.mseHistory.push_back(pm.refit(o.fit));
     while (r.inserted < o.insertVertices) {
         const std::size_t want =

@@ -1,5 +1,7 @@
 #include "riemesh/imaging/image_approximation.hpp"
 
+#include "parallel.hpp"
+
 #include "riemesh/core/error.hpp"
 #include "riemesh/imaging/image_quality.hpp"
 #include "riemesh/imaging/pixel_map.hpp"
@@ -97,7 +99,7 @@ void report(const ImageApproximationOptions& o, const char* stage) {
 
 /// Renders r.mesh with its vertex values at the input size; sets r.rendering, r.psnr and r.ssim.
 void renderAndScore(const ImageValues& image, const PixelMap& map, ImageApproximationResult& r) {
-    r.rendering = renderPiecewiseLinear8(r.mesh, map, r.mesh.attributes, image.channels);
+    r.rendering = renderPiecewiseLinear8(r.mesh, map, r.mesh.attributes, image.channels, r.threads);
     const cv::Mat reference = toMat8(image);
     r.psnr = psnr(reference, r.rendering);
     r.ssim = ssim(reference, r.rendering);
@@ -109,6 +111,7 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     validate(image, o);
     ImageApproximationResult r;
     r.channels = image.channels;
+    r.threads = detail::resolveThreads(o.threads);
     const std::size_t sampled =
         std::max<std::size_t>(4, std::size_t(std::lround(double(o.vertices) * (1 - o.insertFraction))));
 
@@ -116,6 +119,7 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     auto t = Clock::now();
     ImageMetricOptions mo = o.metric;
     mo.budget.vertices = double(sampled);
+    mo.threads = r.threads;
     ImageMetricResult metric = imageMetric(image, mo);
     r.meanAnisotropy = metric.meanAnisotropy;
     r.timings.metric = since(t);
@@ -142,6 +146,7 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     dd.insertBatchFraction = o.insertBatchFraction;
     dd.relocationPasses = o.relocationPasses;
     dd.relocationStepPx = o.relocationStepPx;
+    dd.threads = r.threads;
     dd.insertVertices = o.vertices > mesh.vertexCount() ? o.vertices - mesh.vertexCount() : 0;
 
     report(o, "improve");

@@ -3,6 +3,8 @@
 #include "riemesh/core/enum_names.hpp"
 #include "riemesh/core/error.hpp"
 
+#include "parallel.hpp"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -101,7 +103,12 @@ core::MetricField gradientMetric(const ImageValues& image, const GradientMetricO
     return fromCost(image, cost);
 }
 
-core::MetricField structureMetric(const ImageValues& image, const StructureMetricOptions& o) {
+/// Rows per chunk of the per-pixel loops (fixed, so that results do not depend on the thread count).
+constexpr std::size_t kRowChunk = 16;
+/// Nodes per chunk of the budget's sums.
+constexpr std::size_t kNodeChunk = 1 << 14;
+
+core::MetricField structureMetric(const ImageValues& image, const StructureMetricOptions& o, int threads) {
     requireNonNegative(o.sigmaPx, "structure sigmaPx");
     requireNonNegative(o.rhoPx, "structure rhoPx");
     requirePositive(o.epsilon, "structure epsilon");
@@ -117,21 +124,24 @@ core::MetricField structureMetric(const ImageValues& image, const StructureMetri
     txx = smoothed(txx, o.rhoPx), txy = smoothed(txy, o.rhoPx), tyy = smoothed(tyy, o.rhoPx);
     const double e2 = o.epsilon * o.epsilon;
     core::Grid2<Tensor2> t(pixelGrid(image));
-    for (int r = 0; r < image.height; ++r) {
-        const float *pxx = txx.ptr<float>(r), *pxy = txy.ptr<float>(r), *pyy = tyy.ptr<float>(r);
-        for (int c = 0; c < image.width; ++c) {
-            const double a = pxx[c], b = pxy[c], d = pyy[c];
-            const double half = 0.5 * (a + d), rad = std::hypot(0.5 * (a - d), b);
-            const double t1 = std::max(half + rad, 0.0), t2 = std::max(half - rad, 0.0);  // t1 >= t2
-            const double d2 = e2 + t1 + t2;
-            const double ratio = std::pow((e2 + t1) / (e2 + t2), 0.5 * o.alpha);
-            // cheap along the edge (T's eigenvector of t2), expensive across it (the gradient
-            // direction, projector P = (T - t2 Id) / (t1 - t2)): d2/ratio Id + d2 (ratio - 1/ratio) P
-            const double lo = d2 / ratio, k = rad > 0 ? (d2 * ratio - lo) / (2 * rad) : 0.0;
-            const double m = half - rad;
-            t(r, c) = Tensor2(lo + k * (a - m), k * b, lo + k * (d - m));
-        }
-    }
+    detail::parallelChunks(
+        std::size_t(image.height), kRowChunk, threads, [&](std::size_t, std::size_t r0, std::size_t r1) {
+            for (int r = int(r0); r < int(r1); ++r) {
+                const float *pxx = txx.ptr<float>(r), *pxy = txy.ptr<float>(r), *pyy = tyy.ptr<float>(r);
+                for (int c = 0; c < image.width; ++c) {
+                    const double a = pxx[c], b = pxy[c], d = pyy[c];
+                    const double half = 0.5 * (a + d), rad = std::hypot(0.5 * (a - d), b);
+                    const double t1 = std::max(half + rad, 0.0), t2 = std::max(half - rad, 0.0);  // t1 >= t2
+                    const double d2 = e2 + t1 + t2;
+                    const double ratio = std::pow((e2 + t1) / (e2 + t2), 0.5 * o.alpha);
+                    // cheap along the edge (T's eigenvector of t2), expensive across it (the gradient
+                    // direction, projector P = (T - t2 Id) / (t1 - t2)): d2/ratio Id + d2 (ratio - 1/ratio) P
+                    const double lo = d2 / ratio, k = rad > 0 ? (d2 * ratio - lo) / (2 * rad) : 0.0;
+                    const double m = half - rad;
+                    t(r, c) = Tensor2(lo + k * (a - m), k * b, lo + k * (d - m));
+                }
+            }
+        });
     return core::MetricField(std::move(t));
 }
 
@@ -213,14 +223,26 @@ inline void bounded(double s, double l1, double l2, double lmin, double lmax, do
     a = std::max(a, b / aniso2);
 }
 
-double predicted(const RawEigen& e, double s, double lmin, double lmax, double aniso2, double c) {
+/// Sum of f(i) over [0, n), by fixed chunks summed in order (the same bits for any thread count).
+template <class F>
+double chunkedSum(std::size_t n, int threads, F&& f) {
+    std::vector<double> part((n + kNodeChunk - 1) / kNodeChunk, 0.0);
+    detail::parallelChunks(n, kNodeChunk, threads, [&](std::size_t k, std::size_t b, std::size_t e) {
+        double s = 0;
+        for (std::size_t i = b; i < e; ++i) s += f(i);
+        part[k] = s;
+    });
     double sum = 0;
-    for (std::size_t i = 0; i < e.l1.size(); ++i) {
-        double a, b;
-        bounded(s, e.l1[i], e.l2[i], lmin, lmax, aniso2, a, b);
-        sum += std::sqrt(a * b);
-    }
-    return c * sum;
+    for (double x : part) sum += x;
+    return sum;
+}
+
+double predicted(const RawEigen& e, double s, double lmin, double lmax, double aniso2, double c, int threads) {
+    return c * chunkedSum(e.l1.size(), threads, [&](std::size_t i) {
+               double a, b;
+               bounded(s, e.l1[i], e.l2[i], lmin, lmax, aniso2, a, b);
+               return std::sqrt(a * b);
+           });
 }
 
 /// The scale s at which `predict(s)` (non-decreasing) meets `target`: regula falsi (Illinois) on
@@ -253,7 +275,7 @@ double scaleForBudget(F&& predict, double target, double lo, double hi) {
 
 }  // namespace
 
-ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetOptions& o) {
+ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetOptions& o, int threads) {
     requireNonNegative(o.vertices, "budget vertices");
     requirePositive(o.unitMeshConstant, "budget unitMeshConstant");
     requirePositive(o.minSizePx, "budget minSizePx");
@@ -265,23 +287,21 @@ ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetO
     RawEigen e;
     const std::size_t n = raw.tensors().size();
     e.l1.resize(n), e.l2.resize(n);
-    double rawSum = 0;
-    for (std::size_t i = 0; i < n; ++i) {
+    const double rawSum = chunkedSum(n, threads, [&](std::size_t i) {
         const Tensor2& m = raw.node(i);
         const double half = 0.5 * (m.m11 + m.m22), rad = std::hypot(0.5 * (m.m11 - m.m22), m.m12);
         e.l1[i] = std::max(half - rad, 1e-300), e.l2[i] = std::max(half + rad, 1e-300);
-        rawSum += std::sqrt(e.l1[i] * e.l2[i]);
-    }
+        return std::sqrt(e.l1[i] * e.l2[i]);
+    });
     double s = 1;
     if (o.vertices > 0 && rawSum > 0) {
         const double s0 = std::log(o.vertices / (o.unitMeshConstant * rawSum));
-        s = scaleForBudget([&](double x) { return predicted(e, x, lmin, lmax, aniso2, o.unitMeshConstant); },
+        s = scaleForBudget([&](double x) { return predicted(e, x, lmin, lmax, aniso2, o.unitMeshConstant, threads); },
                            o.vertices, s0 - 30, s0 + 30);
     }
     ImageMetricResult r;
     r.scale = s;
-    double anisoSum = 0;
-    for (std::size_t i = 0; i < n; ++i) {
+    const double anisoSum = chunkedSum(n, threads, [&](std::size_t i) {
         double a, b;
         bounded(s, e.l1[i], e.l2[i], lmin, lmax, aniso2, a, b);
         // same eigenvectors, eigenvalues (a, b): a Id + (b - a) P, P the projector on the l2 eigenvector
@@ -290,9 +310,9 @@ ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetO
         const double k = gap > 1e-12 * e.l2[i] ? (b - a) / gap : 0.0;
         m = k == 0.0 ? Tensor2(0.5 * (a + b), 0, 0.5 * (a + b))
                      : Tensor2(a + k * (m.m11 - e.l1[i]), k * m.m12, a + k * (m.m22 - e.l1[i]));
-        anisoSum += std::sqrt(b / a);
-    }
-    r.predictedVertices = predicted(e, s, lmin, lmax, aniso2, o.unitMeshConstant);
+        return std::sqrt(b / a);
+    });
+    r.predictedVertices = predicted(e, s, lmin, lmax, aniso2, o.unitMeshConstant, threads);
     r.meanAnisotropy = n ? anisoSum / double(n) : 1.0;
     r.metric = std::move(raw);
     return r;
@@ -310,7 +330,7 @@ ImageMetricResult imageMetric(const ImageValues& image, const ImageMetricOptions
             raw = gradientMetric(image, options.gradient);
             break;
         case ImageMetricKind::Structure:
-            raw = structureMetric(image, options.structure);
+            raw = structureMetric(image, options.structure, detail::resolveThreads(options.threads));
             break;
         case ImageMetricKind::Hessian:
             raw = hessianMetric(image, options.hessian);
@@ -319,7 +339,7 @@ ImageMetricResult imageMetric(const ImageValues& image, const ImageMetricOptions
             raw = curvatureMetric(image, options.curvature);
             break;
     }
-    ImageMetricResult r = scaleMetricToBudget(std::move(raw), options.budget);
+    ImageMetricResult r = scaleMetricToBudget(std::move(raw), options.budget, detail::resolveThreads(options.threads));
     r.metric.validate(std::string("image metric (") + toString(options.kind) + ")");
     return r;
 }

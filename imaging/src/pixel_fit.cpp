@@ -8,6 +8,8 @@
 
 #include "pixel_mesh.hpp"
 
+#include "parallel.hpp"
+
 #include "riemesh/core/internal/predicates.hpp"
 
 #include <algorithm>
@@ -109,7 +111,7 @@ double PixelMesh::refit(const FitOptions& fit) {
             for (std::size_t k = 0; k < ch; ++k)
                 values_[v * ch + k] = sampleBilinear(image_, pos_[v].x(), pos_[v].y(), int(k));
     }
-    for (int t = 0; t < int(tri_.size()); ++t) err_[std::size_t(t)] = momentError(t);
+    forEachTriangle([&](int t) { err_[std::size_t(t)] = momentError(t); });
     const std::size_t n = coveredPixels();
     return n ? totalError() / double(n * ch) : 0.0;
 }

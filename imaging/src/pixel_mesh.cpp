@@ -1,5 +1,7 @@
 #include "pixel_mesh.hpp"
 
+#include "parallel.hpp"
+
 #include "riemesh/core/error.hpp"
 #include "riemesh/core/internal/predicates.hpp"
 #include "riemesh/imaging/approximation.hpp"
@@ -26,8 +28,12 @@ inline std::array<double, 3> bary(const core::Point2& a, const core::Point2& b, 
 }  // namespace
 
 PixelMesh::PixelMesh(const core::TriMesh& mesh, const PixelMap& map, const ImageValues& image,
-                     std::vector<double> values)
-    : image_(image), pos_(mesh.vertices), tri_(mesh.triangles), values_(std::move(values)) {
+                     std::vector<double> values, int threads)
+    : image_(image),
+      threads_(std::max(1, threads)),
+      pos_(mesh.vertices),
+      tri_(mesh.triangles),
+      values_(std::move(values)) {
     if (map.start.size() != tri_.size() + 1 || map.width != image.width || map.height != image.height)
         throw core::InputError("PixelMesh: pixel map does not match the mesh or the image");
     nbr_.assign(tri_.size(), {-1, -1, -1});
@@ -45,7 +51,7 @@ PixelMesh::PixelMesh(const core::TriMesh& mesh, const PixelMap& map, const Image
         pix_[t].assign(map.pixels.begin() + map.start[t], map.pixels.begin() + map.start[t + 1]);
     err_.resize(tri_.size());
     mom_.resize(tri_.size());
-    for (int t = 0; t < int(tri_.size()); ++t) refresh(t);
+    forEachTriangle([&](int t) { refresh(t); });
 }
 
 bool PixelMesh::plane(int t, double (*c)[3]) const {
@@ -527,14 +533,14 @@ void PixelMesh::toPixelMap(PixelMap& map) const {
     map.height = image_.height;
     map.triangle.assign(image_.pixelCount(), -1);
     map.weights.assign(image_.pixelCount(), {0.f, 0.f, 0.f});
-    for (int t = 0; t < int(tri_.size()); ++t) {
+    forEachTriangle([&](int t) {  // each pixel belongs to one triangle: disjoint writes
         const auto& tr = tri_[std::size_t(t)];
         for (std::uint32_t p : pix_[std::size_t(t)]) {
             const auto w = bary(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]], pixelPoint(long(p), image_.width));
             map.triangle[p] = t;
             map.weights[p] = {float(w[0]), float(w[1]), float(w[2])};
         }
-    }
+    });
     rebuildTrianglePixelLists(map, tri_.size());
 }
 

@@ -5,6 +5,8 @@
 /// squared error of a local change is evaluated on the few pixels it touches (data-dependent
 /// triangulation).
 
+#include "parallel.hpp"
+
 #include "riemesh/core/trimesh.hpp"
 #include "riemesh/imaging/approximation.hpp"
 #include "riemesh/imaging/image_values.hpp"
@@ -19,7 +21,9 @@ namespace riemesh::imaging::detail {
 class PixelMesh {
 public:
     /// `map` must be rasterizeMesh(mesh, image.width, image.height); values vertex-major.
-    PixelMesh(const core::TriMesh& mesh, const PixelMap& map, const ImageValues& image, std::vector<double> values);
+    /// `threads` runs the per-triangle loops (moments, error refreshes, pixel maps); same result.
+    PixelMesh(const core::TriMesh& mesh, const PixelMap& map, const ImageValues& image, std::vector<double> values,
+              int threads = 1);
 
     int triangleCount() const { return int(tri_.size()); }
     int vertexCount() const { return int(pos_.size()); }
@@ -104,7 +108,16 @@ private:
     /// error itself goes to `error`.
     core::Point2 starGradient(int v, double& error) const;
 
+    /// Calls fn(t) for every triangle, on threads_ threads (fn must touch only t's data).
+    template <class F>
+    void forEachTriangle(F&& fn) const {
+        parallelChunks(tri_.size(), 1024, threads_, [&](std::size_t, std::size_t b, std::size_t e) {
+            for (std::size_t t = b; t < e; ++t) fn(int(t));
+        });
+    }
+
     const ImageValues& image_;
+    int threads_ = 1;
     std::vector<core::Point2> pos_;
     std::vector<std::array<int, 3>> tri_;
     std::vector<std::array<int, 3>> nbr_;  ///< nbr_[t][k]: triangle across edge (corner k, corner k+1), -1 = boundary

@@ -1,5 +1,7 @@
 #include "riemesh/imaging/render.hpp"
 
+#include "parallel.hpp"
+
 #include "riemesh/core/error.hpp"
 
 #include <algorithm>
@@ -35,14 +37,16 @@ ImageValues renderPiecewiseLinear(const core::TriMesh& mesh, const PixelMap& map
 }
 
 cv::Mat renderPiecewiseLinear8(const core::TriMesh& mesh, const PixelMap& map, const std::vector<double>& values,
-                               int channels) {
+                               int channels, int threads) {
     checkValues(mesh, values, channels);
     cv::Mat out = cv::Mat::zeros(map.height, map.width, CV_8UC(channels));
     const std::size_t ch = std::size_t(channels);
     unsigned char* px = out.ptr<unsigned char>(0);  // continuous: freshly allocated
-    forEachPlValue(mesh, map, values, ch, [&](std::size_t p, const double* f) {
-        for (std::size_t k = 0; k < ch; ++k)
-            px[p * ch + k] = static_cast<unsigned char>(std::clamp(std::round(float(f[k])), 0.0f, 255.0f));
+    detail::parallelChunks(map.triangle.size(), 1 << 16, threads, [&](std::size_t, std::size_t b, std::size_t e) {
+        forEachPlValueIn(mesh, map, values, ch, b, e, [&](std::size_t p, const double* f) {
+            for (std::size_t k = 0; k < ch; ++k)
+                px[p * ch + k] = static_cast<unsigned char>(std::clamp(std::round(float(f[k])), 0.0f, 255.0f));
+        });
     });
     return out;
 }

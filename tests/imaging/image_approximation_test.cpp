@@ -106,6 +106,29 @@ TEST(ImageApproximation, KeepsTheMetricAndRefitsAnEditedMesh) {
     EXPECT_GT(r.ssim, 0.5);
 }
 
+// Threads inside one image change nothing: the same mesh, values and rendering bit for bit.
+TEST(ImageApproximation, SameResultWhateverTheThreadCount) {
+    const auto img = makeImage(150, 110, 3, [](int r, int c, int k) {
+        return 128 + 90 * std::sin(0.11 * c + 0.7 * k) * std::cos(0.07 * r) + ((r * 7 + c * 3) % 11);
+    });
+    imaging::ImageApproximationOptions o;
+    o.vertices = 600;
+    o.threads = 1;
+    const auto one = imaging::approximateImage(img, o);
+    EXPECT_EQ(one.threads, 1);
+    for (int threads : {2, 3}) {
+        o.threads = threads;
+        const auto many = imaging::approximateImage(img, o);
+        EXPECT_EQ(many.threads, threads);
+        EXPECT_EQ(many.mesh.vertices, one.mesh.vertices);
+        EXPECT_EQ(many.mesh.triangles, one.mesh.triangles);
+        EXPECT_EQ(many.mesh.attributes, one.mesh.attributes);
+        EXPECT_EQ(cv::norm(many.rendering, one.rendering, cv::NORM_INF), 0.0);
+        EXPECT_EQ(many.psnr, one.psnr);
+        EXPECT_EQ(many.ssim, one.ssim);
+    }
+}
+
 TEST(ImageApproximation, BadInputThrows) {
     const auto tiny = makeImage(1, 1, 1, [](int, int, int) { return 0.0; });
     imaging::ImageApproximationOptions o;

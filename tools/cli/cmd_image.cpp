@@ -117,6 +117,7 @@ nlohmann::json reportOf(const ImageCmdArgs& a, const imaging::ImageApproximation
           {"improve", t.improve},
           {"render", t.render},
           {"totalBeforeWrite", totalSeconds}}},
+        {"threads", r.threads},
         {"peakMemoryMB", peakMemoryMB()},
         {"outputs", {{"svg", a.svg}, {"render", a.render}, {"mesh", a.mesh}, {"report", a.report}}},
     };
@@ -247,10 +248,10 @@ void registerImage(CLI::App& app, const Context& ctx) {
             writeAll(*a, r, report);
         }
         std::printf(
-            "%s: %zu vertices, %zu triangles, %s metric, %s fit: PSNR %.2f dB, SSIM %.4f (%.2f s, %.0f MB) -> %s, %s, "
-            "%s%s%s\n",
+            "%s: %zu vertices, %zu triangles, %s metric, %s fit: PSNR %.2f dB, SSIM %.4f (%.2f s, %d threads, %.0f MB) "
+            "-> %s, %s, %s%s%s\n",
             a->input.c_str(), r.mesh.vertexCount(), r.mesh.triangleCount(), a->metric.c_str(), a->fit.c_str(), r.psnr,
-            r.ssim, seconds(start), peakMemoryMB(), a->svg.c_str(), a->render.c_str(), a->report.c_str(),
+            r.ssim, seconds(start), r.threads, peakMemoryMB(), a->svg.c_str(), a->render.c_str(), a->report.c_str(),
             a->mesh.empty() ? "" : ", ", a->mesh.c_str());
     });
 }

@@ -40,6 +40,7 @@ struct DataDependentOptions {
     double insertBatchFraction = 0.15;  ///< batch size as a fraction of the current vertex count
     int relocationPasses = 0;           ///< vertex relocation passes after the flips; 0 = vertices never move
     double relocationStepPx = 1.0;      ///< largest relocation step, pixels
+    int threads = 1;                    ///< threads for the per-triangle bookkeeping (0 = all cores); same result
 };
 
 enum class DataDependentStop {

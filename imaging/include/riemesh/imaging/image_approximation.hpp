@@ -43,6 +43,9 @@ struct ImageApproximationOptions {
     /// Keep the sampling metric in ImageApproximationResult::metric (e.g. to optimise the mesh in it);
     /// off by default, since it holds one tensor per pixel.
     bool keepMetric = false;
+    /// Threads inside the image (per-pixel loops of the metric, the fit's bookkeeping, the
+    /// rendering); 0 = all cores. The result is the same bit for bit whatever the count.
+    int threads = 0;
     /// Called with a stage name as each stage starts ("metric", "sampling", ...); may be empty.
     std::function<void(const std::string&)> progress;
 };
@@ -69,6 +72,7 @@ struct ImageApproximationResult {
     /// mesh has about the sampled vertex count); empty otherwise.
     core::MetricField metric;
     ImageApproximationTimings timings;
+    int threads = 1;  ///< threads that ran (ImageApproximationOptions::threads resolved)
 };
 
 /// Runs the pipeline on `image` (see ImageValues for depth/alpha handling). Throws

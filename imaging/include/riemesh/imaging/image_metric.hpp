@@ -83,6 +83,8 @@ struct ImageMetricOptions {
     HessianMetricOptions hessian;
     CurvatureMetricOptions curvature;
     MetricBudgetOptions budget;
+    /// Threads for the per-pixel loops (0 = all cores); the result does not depend on it.
+    int threads = 0;
 };
 
 struct ImageMetricResult {
@@ -98,6 +100,7 @@ ImageMetricResult imageMetric(const ImageValues& image, const ImageMetricOptions
 
 /// The size/anisotropy bounds and budget scaling of a raw metric (see the file comment), in place.
 /// Returns the scale and the prediction in an ImageMetricResult (metric moved in).
-ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetOptions& options);
+/// `threads` as in ImageMetricOptions.
+ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetOptions& options, int threads = 1);
 
 }  // namespace riemesh::imaging

@@ -13,6 +13,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace riemesh::imaging {
@@ -46,11 +47,12 @@ PixelMap rasterizeMesh(const core::TriMesh& mesh, int width, int height);
 
 /// Calls fn(p, f) for every covered pixel p (row-major index), f[k] = the PL value with vertex
 /// values `values` (vertex-major, ch <= 4 per vertex) at p on channel k, k < ch.
+/// Only the pixels [begin, end) of the row-major order.
 template <class F>
-void forEachPlValue(const core::TriMesh& mesh, const PixelMap& map, const std::vector<double>& values, std::size_t ch,
-                    F&& fn) {
+void forEachPlValueIn(const core::TriMesh& mesh, const PixelMap& map, const std::vector<double>& values, std::size_t ch,
+                      std::size_t begin, std::size_t end, F&& fn) {
     double f[4];
-    for (std::size_t p = 0; p < map.triangle.size(); ++p) {
+    for (std::size_t p = begin; p < end; ++p) {
         const std::int32_t t = map.triangle[p];
         if (t < 0) continue;
         const auto& tri = mesh.triangles[std::size_t(t)];
@@ -60,6 +62,12 @@ void forEachPlValue(const core::TriMesh& mesh, const PixelMap& map, const std::v
                    w[2] * values[std::size_t(tri[2]) * ch + k];
         fn(p, static_cast<const double*>(f));
     }
+}
+
+template <class F>
+void forEachPlValue(const core::TriMesh& mesh, const PixelMap& map, const std::vector<double>& values, std::size_t ch,
+                    F&& fn) {
+    forEachPlValueIn(mesh, map, values, ch, 0, map.triangle.size(), std::forward<F>(fn));
 }
 
 /// Recomputes the CSR lists (start, pixels) from `triangle` (after local edits).

@@ -21,8 +21,9 @@ ImageValues renderPiecewiseLinear(const core::TriMesh& mesh, const PixelMap& map
 
 /// The same as an 8-bit picture (each value rounded and clamped to [0, 255]: toMat8 of
 /// renderPiecewiseLinear, without the float image in between); uncovered pixels are 0.
+/// `threads` > 1 shares the rows among threads (same result).
 cv::Mat renderPiecewiseLinear8(const core::TriMesh& mesh, const PixelMap& map, const std::vector<double>& values,
-                               int channels);
+                               int channels, int threads = 1);
 
 /// Same from the mesh's own attributes (attributeCount = 1 or 3), as an 8-bit picture (rounded,
 /// clamped; CV_8UC1 or CV_8UC3 in BGR order) of width x height pixels.
