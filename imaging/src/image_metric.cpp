@@ -245,14 +245,18 @@ double predicted(const RawEigen& e, double s, double lmin, double lmax, double a
            });
 }
 
-/// The scale s at which `predict(s)` (non-decreasing) meets `target`: regula falsi (Illinois) on
-/// log(predict) against log(s), bracketed by [lo, hi] in log s; the prediction is about
-/// proportional to s, so a few evaluations reach the relative tolerance.
+/// The scale s at which `predict(s)` (non-decreasing) meets `target`, starting from the guess
+/// exp(x0): the bracket grows by e until it holds the target (within [x0 - 30, x0 + 30]), then
+/// regula falsi (Illinois) on log(predict) against log(s); the prediction is about proportional
+/// to s, so a few evaluations reach the relative tolerance.
 template <class F>
-double scaleForBudget(F&& predict, double target, double lo, double hi) {
+double scaleForBudget(F&& predict, double target, double x0) {
     const double logTarget = std::log(target);
     auto f = [&](double x) { return std::log(std::max(predict(std::exp(x)), 1e-300)) - logTarget; };
-    double flo = f(lo), fhi = f(hi);
+    double lo = x0, hi = x0, flo = f(x0), fhi = flo;
+    if (std::abs(flo) < 1e-10) return std::exp(x0);
+    for (double step = 1; flo > 0 && step <= 30; step += 1) hi = lo, fhi = flo, lo = x0 - step, flo = f(lo);
+    for (double step = 1; fhi < 0 && step <= 30; step += 1) lo = hi, flo = fhi, hi = x0 + step, fhi = f(hi);
     if (flo >= 0) return std::exp(lo);
     if (fhi <= 0) return std::exp(hi);
     int side = 0;
@@ -297,7 +301,7 @@ ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetO
     if (o.vertices > 0 && rawSum > 0) {
         const double s0 = std::log(o.vertices / (o.unitMeshConstant * rawSum));
         s = scaleForBudget([&](double x) { return predicted(e, x, lmin, lmax, aniso2, o.unitMeshConstant, threads); },
-                           o.vertices, s0 - 30, s0 + 30);
+                           o.vertices, s0);
     }
     ImageMetricResult r;
     r.scale = s;
