@@ -53,6 +53,7 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
         const std::size_t want =
             std::min(o.insertVertices - r.inserted,
                      std::max<std::size_t>(1, std::size_t(o.insertBatchFraction * pm.vertexCount())));
+        if (o.progress) o.progress("insertion " + std::to_string(pm.vertexCount()) + " vertices");
         const auto [added, flips] = insertBatch(pm, want, o);
         r.inserted += added;
         r.flips += flips;
@@ -61,6 +62,7 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
     }
     r.stop = o.flipRounds > 0 ? DataDependentStop::RoundLimit : DataDependentStop::NoFlips;
     for (int round = 0; round < o.flipRounds; ++round) {
+        if (o.progress) o.progress("flip round " + std::to_string(round + 1));
         const std::size_t flips = pm.flipSweep(pm.interiorEdges(), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
         r.flips += flips;
         if (flips == 0) {
@@ -73,6 +75,7 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
     // A vertex is tried again only when it or a neighbour moved in the previous pass.
     std::vector<char> active(std::size_t(pm.vertexCount()), 1), next;
     for (int pass = 0; pass < o.relocationPasses; ++pass) {
+        if (o.progress) o.progress("relocation pass " + std::to_string(pass + 1));
         pm.buildStars();
         next.assign(active.size(), 0);
         for (int v = 0; v < pm.vertexCount(); ++v)

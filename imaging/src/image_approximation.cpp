@@ -147,6 +147,7 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     dd.relocationPasses = o.relocationPasses;
     dd.relocationStepPx = o.relocationStepPx;
     dd.threads = r.threads;
+    if (o.progress) dd.progress = [&o](const std::string& step) { o.progress("improve: " + step); };
     dd.insertVertices = o.vertices > mesh.vertexCount() ? o.vertices - mesh.vertexCount() : 0;
 
     report(o, "improve");

@@ -26,6 +26,8 @@
 #include "riemesh/imaging/image_values.hpp"
 
 #include <cstddef>
+#include <functional>
+#include <string>
 #include <vector>
 
 namespace riemesh::imaging {
@@ -41,6 +43,9 @@ struct DataDependentOptions {
     int relocationPasses = 0;           ///< vertex relocation passes after the flips; 0 = vertices never move
     double relocationStepPx = 1.0;      ///< largest relocation step, pixels
     int threads = 1;                    ///< threads for the per-triangle bookkeeping (0 = all cores); same result
+    /// Called as each step starts ("insertion 1234 vertices", "flip round 2", "relocation pass 3");
+    /// may be empty.
+    std::function<void(const std::string&)> progress;
 };
 
 enum class DataDependentStop {

@@ -33,10 +33,10 @@ struct ImageApproximationOptions {
     FitMethod fit = FitMethod::LeastSquares;
     /// Share of the budget left to error-driven insertion (0 = every vertex from the metric sampling).
     /// The defaults of this struct are those of `riemesh image` and the Python module.
-    double insertFraction = 0.5;
+    double insertFraction = 0.4;
     int flipRounds = 4;                  ///< data-dependent flip rounds (0 = keep the Delaunay connectivity)
     double insertBatchFraction = 0.15;   ///< insertion batch, fraction of the current vertex count
-    int relocationPasses = 4;            ///< vertex relocation passes after the flips (0 = vertices stay)
+    int relocationPasses = 6;            ///< vertex relocation passes after the flips (0 = vertices stay)
     double relocationStepPx = 2.0;       ///< largest relocation step, pixels
     int samplingSpacingPx = 4;           ///< node spacing of the sampling grid, pixels (1 = every pixel)
     double boundarySpacingFactor = 1.0;  ///< boundary point spacing relative to sqrt(pixels / sampled vertices)
@@ -46,7 +46,8 @@ struct ImageApproximationOptions {
     /// Threads inside the image (per-pixel loops of the metric, the fit's bookkeeping, the
     /// rendering); 0 = all cores. The result is the same bit for bit whatever the count.
     int threads = 0;
-    /// Called with a stage name as each stage starts ("metric", "sampling", ...); may be empty.
+    /// Called with a stage name as each stage starts ("metric", "sampling", ...), and with
+    /// "improve: STEP" as each step of the improvement starts (data_dependent.hpp); may be empty.
     std::function<void(const std::string&)> progress;
 };
 
