@@ -84,8 +84,9 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
                 ++r.moves;
                 pm.markStar(v, next);
             }
+        // the flips that a move can have made gaining sit around the moved vertices
+        r.flips += pm.flipSweep(pm.edgesNear(next), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
         active.swap(next);
-        r.flips += pm.flipSweep(pm.interiorEdges(), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
         r.mseHistory.push_back(pm.refit(o.fit));
     }
     r.mesh = pm.toTriMesh();

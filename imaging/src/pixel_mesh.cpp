@@ -214,6 +214,23 @@ std::vector<std::array<int, 2>> PixelMesh::interiorEdges() const {
     return out;
 }
 
+std::vector<std::array<int, 2>> PixelMesh::edgesNear(const std::vector<char>& flags) const {
+    auto near = [&](int t) {
+        for (int v : tri_[std::size_t(t)])
+            if (flags[std::size_t(v)]) return true;
+        return false;
+    };
+    std::vector<std::array<int, 2>> out;
+    for (int t = 0; t < int(tri_.size()); ++t) {
+        if (!near(t)) continue;
+        for (int k = 0; k < 3; ++k) {
+            const int u = nbr_[t][k];
+            if (u > t || (u >= 0 && !near(u))) out.push_back({t, k});  // each edge once
+        }
+    }
+    return out;
+}
+
 std::size_t PixelMesh::flipSweep(std::vector<std::array<int, 2>> queue, double minGain, double minDoubleArea,
                                  std::size_t maxFlips) {
     std::size_t flips = 0;

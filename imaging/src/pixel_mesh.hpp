@@ -59,6 +59,8 @@ public:
                           std::size_t maxFlips);
     /// Every interior edge once, as (triangle, corner) pairs.
     std::vector<std::array<int, 2>> interiorEdges() const;
+    /// The interior edges of the triangles with a corner v where flags[v] != 0, once each.
+    std::vector<std::array<int, 2>> edgesNear(const std::vector<char>& flags) const;
 
     /// Vertex relocation (connectivity fixed). `buildStars()` must be called after the last
     /// flip or split and before `relocateVertex`.
