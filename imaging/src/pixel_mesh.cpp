@@ -495,7 +495,7 @@ double PixelMesh::momentError(int t) const {
 
 void PixelMesh::refresh(int t) {
     computeMoments(t);
-    err_[std::size_t(t)] = computeError(t);
+    err_[std::size_t(t)] = momentError(t);  // from the moments: no second pass over the pixels
 }
 
 double PixelMesh::relocateVertex(int v, double maxStepPx, double minGain, double minDoubleArea, bool interpolate) {

@@ -90,7 +90,7 @@ private:
     double momentError(int t) const;
     /// Recomputes the moments of triangle t from its pixels.
     void computeMoments(int t);
-    /// computeMoments and the cached error of t.
+    /// computeMoments and the cached error of t (from them).
     void refresh(int t);
     /// Least-squares values by preconditioned conjugate gradients from the current ones.
     void leastSquares(double regularisation);
