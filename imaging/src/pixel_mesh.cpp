@@ -514,6 +514,7 @@ double PixelMesh::relocateVertex(int v, double maxStepPx, double minGain, double
         for (int u : tri_[star_[i]])
             if (u != v) shortest = std::min(shortest, std::hypot(pos_[u].x() - p.x(), pos_[u].y() - p.y()));
     double step = std::min(maxStepPx, 0.3 * shortest);
+    if (step * gn <= minGain) return 0;  // even the first-order decrease of the longest step is below the gain floor
     for (int trial = 0; trial < 3; ++trial, step *= 0.5) {
         const core::Point2 q(p.x() - step * g.x() / gn, p.y() - step * g.y() / gn);
         const double after = starErrorAt(v, q, minDoubleArea, interpolate, false);
