@@ -61,9 +61,15 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
         if (added == 0) break;
     }
     r.stop = o.flipRounds > 0 ? DataDependentStop::RoundLimit : DataDependentStop::NoFlips;
+    // After the first round, only edges near the last round's flips are tried again.
+    std::vector<char> flipped;
     for (int round = 0; round < o.flipRounds; ++round) {
         if (o.progress) o.progress("flip round " + std::to_string(round + 1));
-        const std::size_t flips = pm.flipSweep(pm.interiorEdges(), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
+        auto edges = round == 0 ? pm.interiorEdges() : pm.edgesNear(flipped);
+        flipped.assign(std::size_t(pm.vertexCount()), 0);
+        pm.setFlipMarks(&flipped);
+        const std::size_t flips = pm.flipSweep(std::move(edges), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
+        pm.setFlipMarks(nullptr);
         r.flips += flips;
         if (flips == 0) {
             r.stop = DataDependentStop::Converged;

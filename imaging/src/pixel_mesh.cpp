@@ -198,6 +198,8 @@ double PixelMesh::tryFlip(int t, int k, double minGain, double minDoubleArea) {
     pix_[u].assign(scratchU_.begin(), scratchU_.end());
     computeMoments(t), computeMoments(u);
     err_[std::size_t(t)] = et, err_[std::size_t(u)] = eu;
+    if (flipMarks_)
+        for (int x : {a, b, c, d}) (*flipMarks_)[std::size_t(x)] = 1;
     return before - (et + eu);
 }
 

@@ -57,6 +57,8 @@ public:
     /// Applies edge flips in sweeps until none gains (or maxFlips); returns the number of flips.
     std::size_t flipSweep(std::vector<std::array<int, 2>> queue, double minGain, double minDoubleArea,
                           std::size_t maxFlips);
+    /// While set (non-null), every accepted flip sets marks[v] = 1 for the four vertices of its quad.
+    void setFlipMarks(std::vector<char>* marks) { flipMarks_ = marks; }
     /// Every interior edge once, as (triangle, corner) pairs.
     std::vector<std::array<int, 2>> interiorEdges() const;
     /// The interior edges of the triangles with a corner v where flags[v] != 0, once each.
@@ -120,6 +122,7 @@ private:
 
     const ImageValues& image_;
     int threads_ = 1;
+    std::vector<char>* flipMarks_ = nullptr;
     std::vector<core::Point2> pos_;
     std::vector<std::array<int, 3>> tri_;
     std::vector<std::array<int, 3>> nbr_;  ///< nbr_[t][k]: triangle across edge (corner k, corner k+1), -1 = boundary
