@@ -1,5 +1,6 @@
 #include "riemesh/imaging/data_dependent.hpp"
 
+#include "parallel.hpp"
 #include "pixel_mesh.hpp"
 
 #include <algorithm>
@@ -8,16 +9,6 @@
 namespace riemesh::imaging {
 
 namespace {
-
-/// Refits the values on the current mesh; returns the MSE. `map` is scratch storage, reused
-/// across refits.
-double refit(detail::PixelMesh& pm, const ImageValues& image, const FitOptions& fit, PixelMap& map) {
-    const core::TriMesh m = pm.toTriMesh();
-    pm.toPixelMap(map);
-    FitResult r = fitVertexValues(m, map, image, fit);
-    pm.setValues(std::move(r.values));
-    return r.mse;
-}
 
 /// One insertion batch: splits the `count` worst triangles at their worst pixels; returns the
 /// number of vertices inserted and flips made.
@@ -52,35 +43,45 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
                                     const DataDependentOptions& o) {
     core::validateMesh(mesh, "image mesh");
     const PixelMap map = rasterizeMesh(mesh, image.width, image.height);
-    FitResult first = fitVertexValues(mesh, map, image, o.fit);
+    FitOptions interpolated = o.fit;
+    interpolated.method = FitMethod::Interpolate;
     DataDependentResult r;
-    r.mseHistory.push_back(first.mse);
-    detail::PixelMesh pm(mesh, map, image, std::move(first.values));
-    PixelMap scratch;
+    detail::PixelMesh pm(mesh, map, image, fitVertexValues(mesh, map, image, interpolated).values,
+                         detail::resolveThreads(o.threads));
+    r.mseHistory.push_back(pm.refit(o.fit));
     while (r.inserted < o.insertVertices) {
         const std::size_t want =
             std::min(o.insertVertices - r.inserted,
                      std::max<std::size_t>(1, std::size_t(o.insertBatchFraction * pm.vertexCount())));
+        if (o.progress) o.progress("insertion " + std::to_string(pm.vertexCount()) + " vertices");
         const auto [added, flips] = insertBatch(pm, want, o);
         r.inserted += added;
         r.flips += flips;
-        r.mseHistory.push_back(refit(pm, image, o.fit, scratch));
+        r.mseHistory.push_back(pm.refit(o.fit));
         if (added == 0) break;
     }
     r.stop = o.flipRounds > 0 ? DataDependentStop::RoundLimit : DataDependentStop::NoFlips;
+    // After the first round, only edges near the last round's flips are tried again.
+    std::vector<char> flipped;
     for (int round = 0; round < o.flipRounds; ++round) {
-        const std::size_t flips = pm.flipSweep(pm.interiorEdges(), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
+        if (o.progress) o.progress("flip round " + std::to_string(round + 1));
+        auto edges = round == 0 ? pm.interiorEdges() : pm.edgesNear(flipped);
+        flipped.assign(std::size_t(pm.vertexCount()), 0);
+        pm.setFlipMarks(&flipped);
+        const std::size_t flips = pm.flipSweep(std::move(edges), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
+        pm.setFlipMarks(nullptr);
         r.flips += flips;
         if (flips == 0) {
             r.stop = DataDependentStop::Converged;
             break;
         }
-        r.mseHistory.push_back(refit(pm, image, o.fit, scratch));
+        r.mseHistory.push_back(pm.refit(o.fit));
     }
     const bool interpolate = o.fit.method == FitMethod::Interpolate;
     // A vertex is tried again only when it or a neighbour moved in the previous pass.
     std::vector<char> active(std::size_t(pm.vertexCount()), 1), next;
     for (int pass = 0; pass < o.relocationPasses; ++pass) {
+        if (o.progress) o.progress("relocation pass " + std::to_string(pass + 1));
         pm.buildStars();
         next.assign(active.size(), 0);
         for (int v = 0; v < pm.vertexCount(); ++v)
@@ -89,16 +90,17 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
                 ++r.moves;
                 pm.markStar(v, next);
             }
+        // the flips that a move can have made gaining sit around the moved vertices
+        r.flips += pm.flipSweep(pm.edgesNear(next), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
         active.swap(next);
-        r.flips += pm.flipSweep(pm.interiorEdges(), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
-        r.mseHistory.push_back(refit(pm, image, o.fit, scratch));
+        r.mseHistory.push_back(pm.refit(o.fit));
     }
     r.mesh = pm.toTriMesh();
-    const PixelMap finalMap = pm.toPixelMap();
+    r.map = pm.toPixelMap();
     r.fit.channels = image.channels;
     r.fit.values = pm.values();
-    r.fit.pixels = finalMap.pixelCount() - finalMap.uncovered;
-    r.fit.mse = plMeanSquaredError(r.mesh, finalMap, image, r.fit.values);
+    r.fit.pixels = pm.coveredPixels();
+    r.fit.mse = r.fit.pixels ? pm.totalError() / double(r.fit.pixels * std::size_t(image.channels)) : 0.0;
     return r;
 }
 

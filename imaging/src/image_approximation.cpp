@@ -1,5 +1,7 @@
 #include "riemesh/imaging/image_approximation.hpp"
 
+#include "parallel.hpp"
+
 #include "riemesh/core/error.hpp"
 #include "riemesh/imaging/image_quality.hpp"
 #include "riemesh/imaging/pixel_map.hpp"
@@ -66,6 +68,7 @@ std::vector<core::Point2> samplePoints(const core::MetricField& metric, const st
     if (extra == 0) return out;
     refine::FarthestPointOptions fo;
     fo.initialPoints = snapped;
+    fo.seedTogether = true;
     fo.maxPoints = std::min(snapped.size() + extra, g.size());
     const refine::FarthestPointResult r = refine::farthestPointSampling(metric, fo);
     // Samples on the last column/row of a coarse grid sit less than `spacing` px from the image's
@@ -96,7 +99,7 @@ void report(const ImageApproximationOptions& o, const char* stage) {
 
 /// Renders r.mesh with its vertex values at the input size; sets r.rendering, r.psnr and r.ssim.
 void renderAndScore(const ImageValues& image, const PixelMap& map, ImageApproximationResult& r) {
-    r.rendering = toMat8(renderPiecewiseLinear(r.mesh, map, r.mesh.attributes, image.channels));
+    r.rendering = renderPiecewiseLinear8(r.mesh, map, r.mesh.attributes, image.channels, r.threads);
     const cv::Mat reference = toMat8(image);
     r.psnr = psnr(reference, r.rendering);
     r.ssim = ssim(reference, r.rendering);
@@ -108,6 +111,7 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     validate(image, o);
     ImageApproximationResult r;
     r.channels = image.channels;
+    r.threads = detail::resolveThreads(o.threads);
     const std::size_t sampled =
         std::max<std::size_t>(4, std::size_t(std::lround(double(o.vertices) * (1 - o.insertFraction))));
 
@@ -115,6 +119,7 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     auto t = Clock::now();
     ImageMetricOptions mo = o.metric;
     mo.budget.vertices = double(sampled);
+    mo.threads = r.threads;
     ImageMetricResult metric = imageMetric(image, mo);
     r.meanAnisotropy = metric.meanAnisotropy;
     r.timings.metric = since(t);
@@ -141,11 +146,14 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     dd.insertBatchFraction = o.insertBatchFraction;
     dd.relocationPasses = o.relocationPasses;
     dd.relocationStepPx = o.relocationStepPx;
+    dd.threads = r.threads;
+    if (o.progress) dd.progress = [&o](const std::string& step) { o.progress("improve: " + step); };
     dd.insertVertices = o.vertices > mesh.vertexCount() ? o.vertices - mesh.vertexCount() : 0;
 
     report(o, "improve");
     t = Clock::now();
     DataDependentResult improved = improveForImage(mesh, image, dd);
+    const PixelMap map = std::move(improved.map);
     r.mesh = std::move(improved.mesh);
     r.insertedVertices = improved.inserted;
     r.flips = improved.flips;
@@ -155,7 +163,7 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
 
     report(o, "render");
     t = Clock::now();
-    renderAndScore(image, rasterizeMesh(r.mesh, image.width, image.height), r);
+    renderAndScore(image, map, r);
     r.timings.render = since(t);
     if (o.keepMetric) r.metric = std::move(metric.metric);
     return r;

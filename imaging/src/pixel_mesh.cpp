@@ -1,5 +1,7 @@
 #include "pixel_mesh.hpp"
 
+#include "parallel.hpp"
+
 #include "riemesh/core/error.hpp"
 #include "riemesh/core/internal/predicates.hpp"
 #include "riemesh/imaging/approximation.hpp"
@@ -26,8 +28,12 @@ inline std::array<double, 3> bary(const core::Point2& a, const core::Point2& b, 
 }  // namespace
 
 PixelMesh::PixelMesh(const core::TriMesh& mesh, const PixelMap& map, const ImageValues& image,
-                     std::vector<double> values)
-    : image_(image), pos_(mesh.vertices), tri_(mesh.triangles), values_(std::move(values)) {
+                     std::vector<double> values, int threads)
+    : image_(image),
+      threads_(std::max(1, threads)),
+      pos_(mesh.vertices),
+      tri_(mesh.triangles),
+      values_(std::move(values)) {
     if (map.start.size() != tri_.size() + 1 || map.width != image.width || map.height != image.height)
         throw core::InputError("PixelMesh: pixel map does not match the mesh or the image");
     nbr_.assign(tri_.size(), {-1, -1, -1});
@@ -43,6 +49,58 @@ PixelMesh::PixelMesh(const core::TriMesh& mesh, const PixelMap& map, const Image
     pix_.resize(tri_.size());
     for (std::size_t t = 0; t < tri_.size(); ++t)
         pix_[t].assign(map.pixels.begin() + map.start[t], map.pixels.begin() + map.start[t + 1]);
+    err_.resize(tri_.size());
+    mom_.resize(tri_.size());
+    forEachTriangle([&](int t) { refresh(t); });
+}
+
+bool PixelMesh::plane(int t, double (*c)[3]) const {
+    const auto& tr = tri_[std::size_t(t)];
+    const core::Point2 &a = pos_[tr[0]], &b = pos_[tr[1]], &q = pos_[tr[2]];
+    const double d = core::orient2d(a, b, q);
+    if (!(d != 0)) return false;
+    const std::size_t ch = std::size_t(image_.channels);
+    const double bx = b.x() - a.x(), by = b.y() - a.y(), cx = q.x() - a.x(), cy = q.y() - a.y();
+    for (std::size_t k = 0; k < ch; ++k) {
+        const double fa = values_[std::size_t(tr[0]) * ch + k], fb = values_[std::size_t(tr[1]) * ch + k] - fa,
+                     fc = values_[std::size_t(tr[2]) * ch + k] - fa;
+        const double gx = (fb * cy - fc * by) / d, gy = (fc * bx - fb * cx) / d;
+        c[k][0] = fa - gx * a.x() - gy * a.y(), c[k][1] = gx, c[k][2] = gy;
+    }
+    return true;
+}
+
+double PixelMesh::computeError(int t) const {
+    double c[4][3];
+    if (!plane(t, c)) {
+        double e = 0;
+        for (std::uint32_t p : pix_[std::size_t(t)]) e += pixelError(long(p), t);
+        return e;
+    }
+    const std::size_t ch = std::size_t(image_.channels);
+    const int w = image_.width;
+    double e = 0;
+    for (std::uint32_t p : pix_[std::size_t(t)]) {
+        const double x = double(p % std::uint32_t(w)), y = double(p / std::uint32_t(w));
+        const float* px = &image_.data[std::size_t(p) * ch];
+        for (std::size_t k = 0; k < ch; ++k) {
+            const double r = c[k][0] + c[k][1] * x + c[k][2] * y - px[k];
+            e += r * r;
+        }
+    }
+    return e;
+}
+
+double PixelMesh::totalError() const {
+    double e = 0;
+    for (double x : err_) e += x;
+    return e;
+}
+
+std::size_t PixelMesh::coveredPixels() const {
+    std::size_t n = 0;
+    for (const auto& l : pix_) n += l.size();
+    return n;
 }
 
 double PixelMesh::pixelError(long p, int t) const {
@@ -56,12 +114,6 @@ double PixelMesh::pixelError(long p, int t) const {
         const double d = f - image_.data[std::size_t(p) * ch + k];
         e += d * d;
     }
-    return e;
-}
-
-double PixelMesh::triangleError(int t) const {
-    double e = 0;
-    for (std::uint32_t p : pix_[std::size_t(t)]) e += pixelError(long(p), t);
     return e;
 }
 
@@ -99,22 +151,37 @@ double PixelMesh::tryFlip(int t, int k, double minGain, double minDoubleArea) {
         core::orient2d(pos_[d], pos_[b], pos_[c]) < minDoubleArea)
         return 0;
     // the edge c-d must not exist already (it cannot in a valid planar mesh with a convex quad)
-    const double before = triangleError(t) + triangleError(u);
+    const double before = err_[std::size_t(t)] + err_[std::size_t(u)];
     const int nca = nbr_[t][(k + 2) % 3], nbc = nbr_[t][(k + 1) % 3];
     const int nad = nbr_[u][(m + 1) % 3], ndb = nbr_[u][(m + 2) % 3];
     const std::array<int, 3> oldT = tri_[t], oldU = tri_[u];
     tri_[t] = {a, d, c};
     tri_[u] = {d, b, c};
-    std::vector<std::uint32_t> pt, pu;
-    double after = 0;
-    const int cands[2] = {t, u};
-    for (const auto* list : {&pix_[t], &pix_[u]})
-        for (std::uint32_t p : *list) {
-            const int o = owner(long(p), cands, 2);
-            (o == t ? pt : pu).push_back(p);
-            after += pixelError(long(p), o);
+    double pt[4][3], pu[4][3];
+    plane(t, pt), plane(u, pu);
+    // a pixel goes to t = (a, d, c) when it is on a's side of the new edge d -> c (ties to t)
+    const core::Point2 &pd = pos_[d], &pc = pos_[c];
+    const std::size_t ch = std::size_t(image_.channels);
+    const std::uint32_t w = std::uint32_t(image_.width);
+    const double limit = before - minGain;
+    double et = 0, eu = 0;
+    bool loses = false;  // the error already reached the limit: no gain (pixel errors are >= 0)
+    for (const auto* list : {&pix_[t], &pix_[u]}) {
+        for (std::size_t i = 0; i < list->size() && !loses; ++i) {
+            const std::uint32_t p = (*list)[i];
+            const core::Point2 q(double(p % w), double(p / w));
+            const auto& pl = core::orient2d(pd, pc, q) >= 0 ? pt : pu;
+            const float* px = &image_.data[std::size_t(p) * ch];
+            double e = 0;
+            for (std::size_t j = 0; j < ch; ++j) {
+                const double r = pl[j][0] + pl[j][1] * q.x() + pl[j][2] * q.y() - px[j];
+                e += r * r;
+            }
+            (&pl == &pt ? et : eu) += e;
+            loses = et + eu >= limit;
         }
-    if (before - after <= minGain) {
+    }
+    if (loses) {
         tri_[t] = oldT, tri_[u] = oldU;
         return 0;
     }
@@ -122,8 +189,18 @@ double PixelMesh::tryFlip(int t, int k, double minGain, double minDoubleArea) {
     nbr_[u] = {ndb, t, nbc};
     replaceNeighbour(nad, a, d, t);
     replaceNeighbour(nbc, b, c, u);
-    pix_[t] = std::move(pt), pix_[u] = std::move(pu);
-    return before - after;
+    scratchT_.clear(), scratchU_.clear();
+    for (const auto* list : {&pix_[t], &pix_[u]})
+        for (std::uint32_t p : *list)
+            (core::orient2d(pd, pc, core::Point2(double(p % w), double(p / w))) >= 0 ? scratchT_ : scratchU_)
+                .push_back(p);
+    pix_[t].assign(scratchT_.begin(), scratchT_.end());
+    pix_[u].assign(scratchU_.begin(), scratchU_.end());
+    computeMoments(t), computeMoments(u);
+    err_[std::size_t(t)] = et, err_[std::size_t(u)] = eu;
+    if (flipMarks_)
+        for (int x : {a, b, c, d}) (*flipMarks_)[std::size_t(x)] = 1;
+    return before - (et + eu);
 }
 
 void PixelMesh::pushEdges(int t, std::vector<std::array<int, 2>>& queue) const {
@@ -136,6 +213,23 @@ std::vector<std::array<int, 2>> PixelMesh::interiorEdges() const {
     for (int t = 0; t < int(tri_.size()); ++t)
         for (int k = 0; k < 3; ++k)
             if (nbr_[t][k] > t) out.push_back({t, k});
+    return out;
+}
+
+std::vector<std::array<int, 2>> PixelMesh::edgesNear(const std::vector<char>& flags) const {
+    auto near = [&](int t) {
+        for (int v : tri_[std::size_t(t)])
+            if (flags[std::size_t(v)]) return true;
+        return false;
+    };
+    std::vector<std::array<int, 2>> out;
+    for (int t = 0; t < int(tri_.size()); ++t) {
+        if (!near(t)) continue;
+        for (int k = 0; k < 3; ++k) {
+            const int u = nbr_[t][k];
+            if (u > t || (u >= 0 && !near(u))) out.push_back({t, k});  // each edge once
+        }
+    }
     return out;
 }
 
@@ -158,15 +252,24 @@ std::size_t PixelMesh::flipSweep(std::vector<std::array<int, 2>> queue, double m
 
 long PixelMesh::worstInteriorPixel(int t, double minDoubleArea) const {
     const auto& tr = tri_[std::size_t(t)];
+    double c[4][3];
+    if (!plane(t, c)) return -1;
+    const std::size_t ch = std::size_t(image_.channels);
     long best = -1;
     double bestErr = 0;
     for (std::uint32_t p : pix_[std::size_t(t)]) {
         const core::Point2 q = pixelPoint(long(p), image_.width);
+        const float* px = &image_.data[std::size_t(p) * ch];
+        double e = 0;
+        for (std::size_t k = 0; k < ch; ++k) {
+            const double r = c[k][0] + c[k][1] * q.x() + c[k][2] * q.y() - px[k];
+            e += r * r;
+        }
+        if (!(e > bestErr)) continue;
         if (core::orient2d(pos_[tr[0]], pos_[tr[1]], q) < minDoubleArea ||
             core::orient2d(pos_[tr[1]], pos_[tr[2]], q) < minDoubleArea ||
             core::orient2d(pos_[tr[2]], pos_[tr[0]], q) < minDoubleArea)
             continue;
-        const double e = pixelError(long(p), t);
         if (e > bestErr) bestErr = e, best = long(p);
     }
     return best;
@@ -194,11 +297,15 @@ int PixelMesh::splitAtPixel(int t, long pixel) {
     pix_.emplace_back();
     const int cands[3] = {t, t1, t2};
     for (std::uint32_t p : old) pix_[std::size_t(owner(long(p), cands, 3))].push_back(p);
+    err_.resize(tri_.size());
+    mom_.resize(tri_.size());
+    for (int x : cands) refresh(x);
     lastSplit_ = {t, t1, t2};
     return v;
 }
 
 void PixelMesh::buildStars() {
+    trial_.v = -1;
     starStart_.assign(pos_.size() + 1, 0);
     for (const auto& tr : tri_)
         for (int v : tr) ++starStart_[std::size_t(v) + 1];
@@ -213,60 +320,108 @@ double PixelMesh::starErrorAt(int v, core::Point2 q, double minDoubleArea, bool 
     const std::uint32_t* s = star_.data() + starStart_[std::size_t(v)];
     const int n = int(starStart_[std::size_t(v) + 1] - starStart_[std::size_t(v)]);
     if (n == 0 || n > 64) return std::numeric_limits<double>::infinity();
+    const std::size_t ch = std::size_t(image_.channels);
+    if (commit && trial_.v == v && trial_.q == q) return commitTrial(v, q, interpolate);
+    trial_.v = -1;
     const core::Point2 old = pos_[std::size_t(v)];
     pos_[std::size_t(v)] = q;
-    int cands[64];
     for (int i = 0; i < n; ++i) {
-        cands[i] = int(s[i]);
         const auto& tr = tri_[s[i]];
         if (core::orient2d(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]]) < minDoubleArea) {
             pos_[std::size_t(v)] = old;
             return std::numeric_limits<double>::infinity();
         }
     }
-    const std::size_t ch = std::size_t(image_.channels);
     double oldValues[4] = {0, 0, 0, 0};
     for (std::size_t k = 0; k < ch; ++k) {
         oldValues[k] = values_[std::size_t(v) * ch + k];
         if (interpolate) values_[std::size_t(v) * ch + k] = sampleBilinear(image_, q.x(), q.y(), int(k));
     }
+    // per star triangle: barycentric weights and the PL function as affine functions of (x, y)
+    struct Affine {
+        double w[3][3];  ///< w_j = w[j][0] + w[j][1] x + w[j][2] y
+        double f[4][3];  ///< channel k: f[k][0] + f[k][1] x + f[k][2] y
+        int iv;          ///< corner of v
+    };
+    Affine af[64];
+    for (int i = 0; i < n; ++i) {
+        const auto& tr = tri_[s[i]];
+        const core::Point2 &a = pos_[tr[0]], &b = pos_[tr[1]], &c = pos_[tr[2]];
+        const double d = core::orient2d(a, b, c);
+        Affine& A = af[i];
+        A.w[1][1] = (c.y() - a.y()) / d, A.w[1][2] = -(c.x() - a.x()) / d;
+        A.w[2][1] = -(b.y() - a.y()) / d, A.w[2][2] = (b.x() - a.x()) / d;
+        for (int j = 1; j < 3; ++j) A.w[j][0] = -(a.x() * A.w[j][1] + a.y() * A.w[j][2]);
+        for (int j = 0; j < 3; ++j) A.w[0][j] = (j == 0 ? 1.0 : 0.0) - A.w[1][j] - A.w[2][j];
+        plane(int(s[i]), A.f);
+        A.iv = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
+    }
+    auto minWeight = [&](int i, double x, double y, double& wv) {
+        const Affine& A = af[i];
+        const double w0 = A.w[0][0] + A.w[0][1] * x + A.w[0][2] * y, w1 = A.w[1][0] + A.w[1][1] * x + A.w[1][2] * y;
+        const double w2 = 1 - w0 - w1;
+        wv = A.iv == 0 ? w0 : A.iv == 1 ? w1 : w2;
+        return std::min({w0, w1, w2});
+    };
     double see = 0, sww = 0, swe[4] = {0, 0, 0, 0};
     scratchPix_.clear();
     scratchOwner_.clear();
+    const std::uint32_t width = std::uint32_t(image_.width);
     for (int i = 0; i < n; ++i) {
-        std::swap(cands[0], cands[i]);  // a pixel most likely stays in its triangle: test that one first
         for (std::uint32_t p : pix_[s[i]]) {
-            const int o = owner(long(p), cands, n);
+            const double x = double(p % width), y = double(p / width);
+            // a pixel most likely stays in its triangle: test that one first
+            double wv = 0;
+            int o = i;
+            double best = minWeight(i, x, y, wv);
+            if (best < -kInsideTolerance) {
+                for (int j = 0; j < n; ++j) {
+                    if (j == i) continue;
+                    double wj;
+                    const double m = minWeight(j, x, y, wj);
+                    if (m > best) best = m, o = j, wv = wj;
+                    if (m >= -kInsideTolerance) break;
+                }
+                if (o != i) minWeight(o, x, y, wv);
+            }
             scratchPix_.push_back(p);
-            scratchOwner_.push_back(o);
-            const auto& tr = tri_[std::size_t(o)];
-            const auto w = bary(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]], pixelPoint(long(p), image_.width));
-            const double wv = tr[0] == v ? w[0] : tr[1] == v ? w[1] : w[2];
+            scratchOwner_.push_back(int(s[o]));
             sww += wv * wv;
+            const Affine& A = af[o];
+            const float* px = &image_.data[std::size_t(p) * ch];
             for (std::size_t k = 0; k < ch; ++k) {
-                const double e = w[0] * values_[std::size_t(tr[0]) * ch + k] +
-                                 w[1] * values_[std::size_t(tr[1]) * ch + k] +
-                                 w[2] * values_[std::size_t(tr[2]) * ch + k] - image_.data[std::size_t(p) * ch + k];
+                const double e = A.f[k][0] + A.f[k][1] * x + A.f[k][2] * y - px[k];
                 see += e * e;
                 swe[k] += wv * e;
             }
         }
-        std::swap(cands[0], cands[i]);
     }
     const bool shift = !interpolate && sww > 1e-12;  // closed-form optimal change of v's values
     double err = see;
     if (shift)
         for (std::size_t k = 0; k < ch; ++k) err -= swe[k] * swe[k] / sww;
-    if (!commit) {
-        pos_[std::size_t(v)] = old;
-        for (std::size_t k = 0; k < ch; ++k) values_[std::size_t(v) * ch + k] = oldValues[k];
-        return err;
+    pos_[std::size_t(v)] = old;
+    for (std::size_t k = 0; k < ch; ++k) {
+        values_[std::size_t(v) * ch + k] = oldValues[k];
+        trial_.shift[k] = shift ? swe[k] / sww : 0.0;
     }
+    trial_.v = v, trial_.q = q, trial_.error = err;
+    return commit ? commitTrial(v, q, interpolate) : err;
+}
+
+double PixelMesh::commitTrial(int v, core::Point2 q, bool interpolate) {
+    const std::uint32_t* s = star_.data() + starStart_[std::size_t(v)];
+    const int n = int(starStart_[std::size_t(v) + 1] - starStart_[std::size_t(v)]);
+    const std::size_t ch = std::size_t(image_.channels);
+    pos_[std::size_t(v)] = q;
+    for (std::size_t k = 0; k < ch; ++k)
+        values_[std::size_t(v) * ch + k] = interpolate ? sampleBilinear(image_, q.x(), q.y(), int(k))
+                                                       : values_[std::size_t(v) * ch + k] - trial_.shift[k];
     for (int i = 0; i < n; ++i) pix_[s[i]].clear();
     for (std::size_t i = 0; i < scratchPix_.size(); ++i) pix_[std::size_t(scratchOwner_[i])].push_back(scratchPix_[i]);
-    if (shift)
-        for (std::size_t k = 0; k < ch; ++k) values_[std::size_t(v) * ch + k] -= swe[k] / sww;
-    return err;
+    for (int i = 0; i < n; ++i) refresh(int(s[i]));
+    trial_.v = -1;
+    return trial_.error;
 }
 
 core::Point2 PixelMesh::starGradient(int v, double& error) const {
@@ -277,29 +432,72 @@ core::Point2 PixelMesh::starGradient(int v, double& error) const {
         const auto& tr = tri_[star_[i]];
         const core::Point2 &a = pos_[tr[0]], &b = pos_[tr[1]], &c = pos_[tr[2]];
         const double d = core::orient2d(a, b, c);
-        if (!(d > 0)) {
-            error += triangleError(int(star_[i]));
-            continue;
-        }
+        error += err_[star_[i]];
+        if (!(d > 0)) continue;
         const int iv = tr[0] == v ? 0 : tr[1] == v ? 1 : 2;
+        const Moments& mo = mom_[star_[i]];
+        const double mrow[3][3] = {
+            {mo.m[0], mo.m[1], mo.m[2]}, {mo.m[1], mo.m[3], mo.m[4]}, {mo.m[2], mo.m[4], mo.m[5]}};
         for (std::size_t k = 0; k < ch; ++k) {
             const double fa = values_[std::size_t(tr[0]) * ch + k], fb = values_[std::size_t(tr[1]) * ch + k],
                          fc = values_[std::size_t(tr[2]) * ch + k];
             // gradient of the linear function on the triangle
             const double fx = ((fb - fa) * (c.y() - a.y()) - (fc - fa) * (b.y() - a.y())) / d;
             const double fy = ((fc - fa) * (b.x() - a.x()) - (fb - fa) * (c.x() - a.x())) / d;
-            double se = 0;  // sum of e * w_v: d f(p) / d v = -w_v(p) grad f
-            for (std::uint32_t p : pix_[star_[i]]) {
-                const auto w = bary(a, b, c, pixelPoint(long(p), image_.width));
-                const double e = w[0] * fa + w[1] * fb + w[2] * fc - image_.data[std::size_t(p) * ch + k];
-                se += e * w[std::size_t(iv)];
-                error += e * e;
-            }
+            // sum over the pixels of e * w_v (d f(p) / d v = -w_v(p) grad f), from the moments
+            const double se = mrow[iv][0] * fa + mrow[iv][1] * fb + mrow[iv][2] * fc - mo.r[iv][k];
             gx -= 2 * se * fx;
             gy -= 2 * se * fy;
         }
     }
     return {gx, gy};
+}
+
+void PixelMesh::computeMoments(int t) {
+    Moments& mo = mom_[std::size_t(t)];
+    mo = Moments{};
+    const auto& tr = tri_[std::size_t(t)];
+    const core::Point2 &a = pos_[tr[0]], &b = pos_[tr[1]], &c = pos_[tr[2]];
+    const double d = core::orient2d(a, b, c);
+    mo.valid = d != 0;
+    if (!mo.valid) return;
+    const std::size_t ch = std::size_t(image_.channels);
+    const std::uint32_t w = std::uint32_t(image_.width);
+    // barycentric weights as affine functions: w1 = orient(a, p, c) / d, w2 = orient(a, b, p) / d
+    const double bx = b.x() - a.x(), by = b.y() - a.y(), cx = c.x() - a.x(), cy = c.y() - a.y();
+    const double w1x = cy / d, w1y = -cx / d, w2x = -by / d, w2y = bx / d;
+    for (std::uint32_t p : pix_[std::size_t(t)]) {
+        const double px = double(p % w) - a.x(), py = double(p / w) - a.y();
+        const double w1 = w1x * px + w1y * py, w2 = w2x * px + w2y * py, w0 = 1 - w1 - w2;
+        mo.m[0] += w0 * w0, mo.m[1] += w0 * w1, mo.m[2] += w0 * w2;
+        mo.m[3] += w1 * w1, mo.m[4] += w1 * w2, mo.m[5] += w2 * w2;
+        const float* iv = &image_.data[std::size_t(p) * ch];
+        for (std::size_t k = 0; k < ch; ++k) {
+            const double x = iv[k];
+            mo.r[0][k] += w0 * x, mo.r[1][k] += w1 * x, mo.r[2][k] += w2 * x;
+            mo.ii += x * x;
+        }
+    }
+}
+
+double PixelMesh::momentError(int t) const {
+    const Moments& mo = mom_[std::size_t(t)];
+    if (!mo.valid) return computeError(t);
+    const auto& tr = tri_[std::size_t(t)];
+    const std::size_t ch = std::size_t(image_.channels);
+    double e = mo.ii;
+    for (std::size_t k = 0; k < ch; ++k) {
+        const double x0 = values_[std::size_t(tr[0]) * ch + k], x1 = values_[std::size_t(tr[1]) * ch + k],
+                     x2 = values_[std::size_t(tr[2]) * ch + k];
+        e += x0 * (mo.m[0] * x0 + 2 * (mo.m[1] * x1 + mo.m[2] * x2)) + x1 * (mo.m[3] * x1 + 2 * mo.m[4] * x2) +
+             x2 * mo.m[5] * x2 - 2 * (x0 * mo.r[0][k] + x1 * mo.r[1][k] + x2 * mo.r[2][k]);
+    }
+    return std::max(e, 0.0);
+}
+
+void PixelMesh::refresh(int t) {
+    computeMoments(t);
+    err_[std::size_t(t)] = momentError(t);  // from the moments: no second pass over the pixels
 }
 
 double PixelMesh::relocateVertex(int v, double maxStepPx, double minGain, double minDoubleArea, bool interpolate) {
@@ -318,6 +516,7 @@ double PixelMesh::relocateVertex(int v, double maxStepPx, double minGain, double
         for (int u : tri_[star_[i]])
             if (u != v) shortest = std::min(shortest, std::hypot(pos_[u].x() - p.x(), pos_[u].y() - p.y()));
     double step = std::min(maxStepPx, 0.3 * shortest);
+    if (step * gn <= minGain) return 0;  // even the first-order decrease of the longest step is below the gain floor
     for (int trial = 0; trial < 3; ++trial, step *= 0.5) {
         const core::Point2 q(p.x() - step * g.x() / gn, p.y() - step * g.y() / gn);
         const double after = starErrorAt(v, q, minDoubleArea, interpolate, false);
@@ -354,14 +553,14 @@ void PixelMesh::toPixelMap(PixelMap& map) const {
     map.height = image_.height;
     map.triangle.assign(image_.pixelCount(), -1);
     map.weights.assign(image_.pixelCount(), {0.f, 0.f, 0.f});
-    for (int t = 0; t < int(tri_.size()); ++t) {
+    forEachTriangle([&](int t) {  // each pixel belongs to one triangle: disjoint writes
         const auto& tr = tri_[std::size_t(t)];
         for (std::uint32_t p : pix_[std::size_t(t)]) {
             const auto w = bary(pos_[tr[0]], pos_[tr[1]], pos_[tr[2]], pixelPoint(long(p), image_.width));
             map.triangle[p] = t;
             map.weights[p] = {float(w[0]), float(w[1]), float(w[2])};
         }
-    }
+    });
     rebuildTrianglePixelLists(map, tri_.size());
 }
 

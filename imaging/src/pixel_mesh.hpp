@@ -5,7 +5,10 @@
 /// squared error of a local change is evaluated on the few pixels it touches (data-dependent
 /// triangulation).
 
+#include "parallel.hpp"
+
 #include "riemesh/core/trimesh.hpp"
+#include "riemesh/imaging/approximation.hpp"
 #include "riemesh/imaging/image_values.hpp"
 #include "riemesh/imaging/pixel_map.hpp"
 
@@ -18,15 +21,26 @@ namespace riemesh::imaging::detail {
 class PixelMesh {
 public:
     /// `map` must be rasterizeMesh(mesh, image.width, image.height); values vertex-major.
-    PixelMesh(const core::TriMesh& mesh, const PixelMap& map, const ImageValues& image, std::vector<double> values);
+    /// `threads` runs the per-triangle loops (moments, error refreshes, pixel maps); same result.
+    PixelMesh(const core::TriMesh& mesh, const PixelMap& map, const ImageValues& image, std::vector<double> values,
+              int threads = 1);
 
     int triangleCount() const { return int(tri_.size()); }
     int vertexCount() const { return int(pos_.size()); }
     const std::vector<double>& values() const { return values_; }
     void setValues(std::vector<double> v) { values_ = std::move(v); }
 
-    /// Squared error of triangle t's pixels (summed over channels).
-    double triangleError(int t) const;
+    /// Squared error of triangle t's pixels (summed over channels), as cached (current after
+    /// every edit and refit).
+    double triangleError(int t) const { return err_[std::size_t(t)]; }
+    /// Sum of triangleError over all triangles.
+    double totalError() const;
+    /// Pixels held by the triangles.
+    std::size_t coveredPixels() const;
+    /// Fits the vertex values anew (least squares: conjugate gradients started from the current
+    /// values; interpolation: the image at each vertex) and refreshes the cached errors; returns
+    /// the mean squared error over covered pixels and channels.
+    double refit(const FitOptions& fit);
     /// Flips the edge k of triangle t (corner k to k+1) when the quad is convex, both new triangles
     /// have twice-area >= minDoubleArea and the squared error drops by more than minGain.
     /// Returns the error decrease (0 when not flipped).
@@ -43,8 +57,12 @@ public:
     /// Applies edge flips in sweeps until none gains (or maxFlips); returns the number of flips.
     std::size_t flipSweep(std::vector<std::array<int, 2>> queue, double minGain, double minDoubleArea,
                           std::size_t maxFlips);
+    /// While set (non-null), every accepted flip sets marks[v] = 1 for the four vertices of its quad.
+    void setFlipMarks(std::vector<char>* marks) { flipMarks_ = marks; }
     /// Every interior edge once, as (triangle, corner) pairs.
     std::vector<std::array<int, 2>> interiorEdges() const;
+    /// The interior edges of the triangles with a corner v where flags[v] != 0, once each.
+    std::vector<std::array<int, 2>> edgesNear(const std::vector<char>& flags) const;
 
     /// Vertex relocation (connectivity fixed). `buildStars()` must be called after the last
     /// flip or split and before `relocateVertex`.
@@ -65,6 +83,19 @@ public:
     void toPixelMap(PixelMap& map) const;
 
 private:
+    /// The PL function of triangle t on channel k as a plane c[0] + c[1] x + c[2] y; false for a
+    /// degenerate triangle.
+    bool plane(int t, double (*c)[3]) const;
+    /// Squared error of triangle t's pixels, computed.
+    double computeError(int t) const;
+    /// The same from the cached moments (O(1); for refreshing after a refit).
+    double momentError(int t) const;
+    /// Recomputes the moments of triangle t from its pixels.
+    void computeMoments(int t);
+    /// computeMoments and the cached error of t (from them).
+    void refresh(int t);
+    /// Least-squares values by preconditioned conjugate gradients from the current ones.
+    void leastSquares(double regularisation);
     double pixelError(long p, int t) const;
     /// Index of the triangle among `cands` that contains pixel p (the best one numerically).
     int owner(long p, const int* cands, int n) const;
@@ -75,20 +106,49 @@ private:
     /// the pixel lists and the values are applied. With interpolate, v's values are the image's
     /// samples at q (no optimal shift).
     double starErrorAt(int v, core::Point2 q, double minDoubleArea, bool interpolate, bool commit);
+    /// Applies the last starErrorAt trial (v at q): position, values, pixel lists, errors.
+    double commitTrial(int v, core::Point2 q, bool interpolate);
     /// Gradient of the star's squared error with respect to v's position (values fixed); the
     /// error itself goes to `error`.
     core::Point2 starGradient(int v, double& error) const;
 
+    /// Calls fn(t) for every triangle, on threads_ threads (fn must touch only t's data).
+    template <class F>
+    void forEachTriangle(F&& fn) const {
+        parallelChunks(tri_.size(), 1024, threads_, [&](std::size_t, std::size_t b, std::size_t e) {
+            for (std::size_t t = b; t < e; ++t) fn(int(t));
+        });
+    }
+
     const ImageValues& image_;
+    int threads_ = 1;
+    std::vector<char>* flipMarks_ = nullptr;
     std::vector<core::Point2> pos_;
     std::vector<std::array<int, 3>> tri_;
     std::vector<std::array<int, 3>> nbr_;  ///< nbr_[t][k]: triangle across edge (corner k, corner k+1), -1 = boundary
     std::vector<std::vector<std::uint32_t>> pix_;
     std::vector<double> values_;
+    std::vector<double> err_;  ///< cached triangle errors
+    /// Pixel sums of a triangle: m = sum w_a w_b (packed symmetric 00 01 02 11 12 22),
+    /// r[a][k] = sum w_a I_k, ii = sum over channels of I_k^2; valid = non-degenerate.
+    struct Moments {
+        double m[6] = {0, 0, 0, 0, 0, 0};
+        double r[3][4] = {};
+        double ii = 0;
+        bool valid = false;
+    };
+    std::vector<Moments> mom_;  ///< per triangle, current after every edit
     std::array<int, 3> lastSplit_{-1, -1, -1};
     std::vector<std::uint32_t> starStart_, star_;  ///< CSR: triangles around each vertex (buildStars)
     std::vector<std::uint32_t> scratchPix_;        ///< star pixels during a relocation trial
     std::vector<int> scratchOwner_;                ///< their triangles
+    struct Trial {
+        int v = -1;                      ///< vertex of the last relocation trial, -1 = none
+        core::Point2 q{0, 0};            ///< its position
+        double shift[4] = {0, 0, 0, 0};  ///< optimal change of its values
+        double error = 0;                ///< star error there
+    } trial_;                            ///< the last starErrorAt trial, so that committing it costs no second pass
+    std::vector<std::uint32_t> scratchT_, scratchU_;  ///< pixel lists of a flip being committed
 };
 
 }  // namespace riemesh::imaging::detail

@@ -124,6 +124,7 @@ nlohmann::json reportOf(const ImageCmdArgs& a, const imaging::ImageApproximation
           {"improve", t.improve},
           {"render", t.render},
           {"totalBeforeWrite", totalSeconds}}},
+        {"threads", r.threads},
         {"peakMemoryMB", peakMemoryMB()},
         {"outputs", {{"svg", a.svg}, {"render", a.render}, {"mesh", a.mesh}, {"report", a.report}}},
     };
@@ -246,6 +247,7 @@ void runImage(const ImageCmdArgs& a, const Context& ctx) {
     o.insertFraction = a.insertFraction;
     o.flipRounds = a.flipRounds;
     o.keepMetric = a.steps.any();
+    o.threads = ctx.threads;          // 0: all cores; in a batch, the cores left per job
     if (!a.quiet && !ctx.transcript)  // a batch prints one line per file instead
         o.progress = [](const std::string& s) { std::fprintf(stderr, "riemesh image: %s...\n", s.c_str()); };
     requireInputFile(a.input, "an image");
@@ -271,10 +273,10 @@ void runImage(const ImageCmdArgs& a, const Context& ctx) {
         writeAll(a, r, report);
     }
     print(ctx,
-          "%s: %zu vertices, %zu triangles, %s metric, %s fit: PSNR %.2f dB, SSIM %.4f (%.2f s, %.0f MB) -> %s, %s, "
-          "%s%s%s\n",
+          "%s: %zu vertices, %zu triangles, %s metric, %s fit: PSNR %.2f dB, SSIM %.4f (%.2f s, %d threads, %.0f MB) "
+          "-> %s, %s, %s%s%s\n",
           a.input.c_str(), r.mesh.vertexCount(), r.mesh.triangleCount(), a.metric.c_str(), a.fit.c_str(), r.psnr,
-          r.ssim, seconds(start), peakMemoryMB(), a.svg.c_str(), a.render.c_str(), a.report.c_str(),
+          r.ssim, seconds(start), r.threads, peakMemoryMB(), a.svg.c_str(), a.render.c_str(), a.report.c_str(),
           a.mesh.empty() ? "" : ", ", a.mesh.c_str());
 }
 

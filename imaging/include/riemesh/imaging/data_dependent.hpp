@@ -26,6 +26,8 @@
 #include "riemesh/imaging/image_values.hpp"
 
 #include <cstddef>
+#include <functional>
+#include <string>
 #include <vector>
 
 namespace riemesh::imaging {
@@ -40,6 +42,10 @@ struct DataDependentOptions {
     double insertBatchFraction = 0.15;  ///< batch size as a fraction of the current vertex count
     int relocationPasses = 0;           ///< vertex relocation passes after the flips; 0 = vertices never move
     double relocationStepPx = 1.0;      ///< largest relocation step, pixels
+    int threads = 1;                    ///< threads for the per-triangle bookkeeping (0 = all cores); same result
+    /// Called as each step starts ("insertion 1234 vertices", "flip round 2", "relocation pass 3");
+    /// may be empty.
+    std::function<void(const std::string&)> progress;
 };
 
 enum class DataDependentStop {
@@ -50,6 +56,7 @@ enum class DataDependentStop {
 
 struct DataDependentResult {
     core::TriMesh mesh;        ///< improved mesh; attributes = fitted values (channels per vertex)
+    PixelMap map;              ///< the improved mesh's pixels (for rendering it)
     FitResult fit;             ///< final values and error
     std::size_t flips = 0;     ///< accepted flips, all rounds and batches
     std::size_t inserted = 0;  ///< vertices inserted
