@@ -13,6 +13,9 @@ add_library(riemesh_core SHARED
   src/mesh_io.cpp
   src/gmsh_io.cpp
   src/mesh_writers.cpp
+  src/medit_io.cpp
+  src/mesh_metric.cpp
+  src/metric_io.cpp
   src/npy.cpp
   src/surface_io.cpp
 )

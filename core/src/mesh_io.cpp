@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* kSupported = "supported mesh formats: .node/.ele (Triangle), .msh (gmsh 4.1), .vtk, .obj, .svg";
+const char* kSupported =
+    "supported mesh formats: .node/.ele (Triangle), .msh (gmsh 4.1), .mesh (MEDIT), .vtk, .obj, .svg";
 
 std::string lowerExtension(const std::string& path) {
     std::string ext = fs::path(path).extension().string();
@@ -123,6 +124,7 @@ MeshFormat meshFormatOf(const std::string& path) {
     const std::string ext = lowerExtension(path);
     if (ext == ".node" || ext == ".ele") return MeshFormat::Triangle;
     if (ext == ".msh") return MeshFormat::Gmsh;
+    if (ext == ".mesh") return MeshFormat::Medit;
     if (ext == ".vtk") return MeshFormat::Vtk;
     if (ext == ".obj") return MeshFormat::Obj;
     if (ext == ".svg") return MeshFormat::Svg;
@@ -174,9 +176,13 @@ TriMesh readMesh(const std::string& path, const MeshReadOptions& options) {
             auto in = openIn(path);
             return parseGmsh(*in, path, options);
         }
+        case MeshFormat::Medit: {
+            auto in = openIn(path);
+            return parseMedit(*in, path, options);
+        }
         default:
             throw InputError(path + ": cannot read " + lowerExtension(path) +
-                             " files (riemesh only writes them); readable mesh formats: .node/.ele, .msh");
+                             " files (riemesh only writes them); readable mesh formats: .node/.ele, .msh, .mesh");
     }
 }
 
@@ -234,6 +240,9 @@ void writeMesh(const std::string& path, const TriMesh& mesh, const MeshWriteOpti
         switch (f) {
             case MeshFormat::Gmsh:
                 writeGmsh(out, mesh, o);
+                break;
+            case MeshFormat::Medit:
+                writeMedit(out, mesh);
                 break;
             case MeshFormat::Vtk:
                 writeVtk(out, mesh, o);

@@ -4,6 +4,7 @@
 #include "riemesh/core/domain.hpp"
 #include "riemesh/core/error.hpp"
 #include "riemesh/core/mesh_io.hpp"
+#include "riemesh/core/metric_io.hpp"
 #include "riemesh/core/npy.hpp"
 
 #include <gtest/gtest.h>
@@ -40,7 +41,11 @@ void readAny(const fs::path& p) {
     const std::string ext = p.extension().string();
     if (ext == ".poly")
         (void)readPoly(p.string());
-    else if (ext == ".npy")
+    else if (ext == ".sol") {
+        // Read against a mesh of 3 vertices (the corpus holds only the broken file).
+        std::ifstream in(p);
+        (void)parseSol(in, p.string(), 3);
+    } else if (ext == ".npy")
         (void)readMetricNpy(p.string(), {0, 0}, 1.0, ScalarKind::Speed);
     else
         (void)readMesh(p.string());

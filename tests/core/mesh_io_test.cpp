@@ -105,6 +105,58 @@ TEST(MeshIo, GmshRoundTrip) {
     fs::remove_all(d);
 }
 
+TEST(MeshIo, MeditRoundTrip) {
+    const fs::path d = tmpDir();
+    TriMesh m = gridMesh(0);
+    m.triangleAttributes = {1, 1, 2, 2, 1, 1, 2, 7};
+    writeMesh((d / "grid.mesh").string(), m);
+    const TriMesh back = readMesh((d / "grid.mesh").string());
+    expectSame(back, m);
+    EXPECT_EQ(back.triangleAttributes, m.triangleAttributes);
+    m.triangleAttributes = {0.5, 0.5, 0.5, 0.5, 2.5, 2.5, 2.5, 2.5};  // not integers: written by rank
+    writeMesh((d / "grid.mesh").string(), m);
+    EXPECT_EQ(readMesh((d / "grid.mesh").string()).triangleAttributes, (std::vector<double>{1, 1, 1, 1, 2, 2, 2, 2}));
+    fs::remove_all(d);
+}
+
+TEST(MeshIo, MeditFreeFormAndSkippedSections) {
+    // Tokens may span lines; keywords are case-insensitive; Dimension 3 with z = 0 is planar.
+    std::istringstream in(
+        "MeshVersionFormatted\n1\nDimension 3\n# a comment\nVERTICES 3\n0 0 0 1  1 0 0 2\n0 1 0 0\n"
+        "Corners 2 1 2\nTriangles\n1\n1 2 3 4\nEdges 1\n1 2 5\nEnd\n");
+    const TriMesh m = parseMedit(in, "free.mesh");
+    ASSERT_EQ(m.vertices.size(), 3u);
+    EXPECT_EQ(m.vertices[1], Point2(1, 0));
+    EXPECT_EQ(m.vertexMarkers, (std::vector<int>{1, 2, 0}));
+    EXPECT_EQ(m.triangles[0], (std::array<int, 3>{0, 1, 2}));
+    EXPECT_EQ(m.triangleAttributes, (std::vector<double>{4}));
+    ASSERT_EQ(m.edges.size(), 1u);
+    EXPECT_EQ(m.edges[0].marker, 5);
+}
+
+TEST(MeshIo, MeditErrorsAreLocated) {
+    const auto message = [](const std::string& text) {
+        std::istringstream in(text);
+        try {
+            parseMedit(in, "e.mesh");
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    const std::string head = "MeshVersionFormatted 2\nDimension 2\n";
+    EXPECT_EQ(message(head + "Vertices 3\n0 0 0\n1 0 0\n0 1 0\nTriangles 1\n1 2 4 0\n"),
+              "e.mesh:8: triangle 1 uses vertex 4; the file has 3 vertices (numbered from 1)");
+    EXPECT_EQ(message(head + "Vertices 2\n0 0 0\n1 x 0\n"),
+              "e.mesh:5: expected y of vertex 2 of 2 (a number), got 'x'");
+    EXPECT_EQ(message(head + "Vertices 2\n0 0 0\n"), "e.mesh:4: unexpected end of file; expected x of vertex 2 of 2");
+    EXPECT_NE(message(head + "Tetrahedra 0\n").find("e.mesh:3: section 'Tetrahedra' is not supported"),
+              std::string::npos);
+    EXPECT_EQ(message("MeshVersionFormatted 2\nDimension 4\n"), "e.mesh:2: the dimension must be from 2 to 3, got 4");
+    EXPECT_NE(message(head + "Vertices 3\n0 0 0\n1 0 0\n0 1 0\nTriangles 1\n1 3 2 0\n").find("e.mesh: invalid mesh"),
+              std::string::npos);
+}
+
 TEST(MeshIo, GmshClockwiseInputIsFlipped) {
     std::istringstream in(
         "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Comments\nanything\n$EndComments\n"
@@ -203,6 +255,7 @@ TEST(MeshIo, UnknownAndWriteOnlyExtensions) {
     EXPECT_THROW(readMesh("mesh.vtk"), InputError);
     EXPECT_THROW(readMesh("/nonexistent/mesh.msh"), InputError);
     EXPECT_EQ(meshFormatOf("A.MSH"), MeshFormat::Gmsh);
+    EXPECT_EQ(meshFormatOf("a.mesh"), MeshFormat::Medit);
 }
 
 TEST(MeshIo, BrokenMeshIsNotWritten) {

@@ -1,6 +1,6 @@
 # libFuzzer targets for the file readers (RIEMESH_FUZZ=ON, clang only). Run e.g.
 #   ./fuzz_poly -max_total_time=60 -max_len=4096 corpus_dir/ ../../tests/data/malformed/
-foreach(name fuzz_poly fuzz_mesh fuzz_npy)
+foreach(name fuzz_poly fuzz_mesh fuzz_npy fuzz_sol)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE riemesh::core riemesh::warnings)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)

@@ -1,7 +1,8 @@
-// libFuzzer target: Triangle .node/.ele/.edge and gmsh .msh readers, then every writer; or,
-// unvalidated (MeshReadOptions::validate = false), checkMesh and measureQuality on whatever the
-// reader kept. Input: bit 0 of the first byte picks the reader, bit 1 the unvalidated read; for
-// Triangle the rest is split at '@' bytes into the .node, .ele and (optional) .edge texts.
+// libFuzzer target: Triangle .node/.ele/.edge, gmsh .msh and MEDIT .mesh readers, then every
+// writer; or, unvalidated (MeshReadOptions::validate = false), checkMesh and measureQuality on
+// whatever the reader kept. Input: bit 0 of the first byte picks gmsh, bit 2 MEDIT (else
+// Triangle), bit 1 the unvalidated read; for Triangle the rest is split at '@' bytes into the
+// .node, .ele and (optional) .edge texts.
 
 #include "riemesh/core/error.hpp"
 #include "riemesh/core/mesh_io.hpp"
@@ -17,13 +18,17 @@ using namespace riemesh::core;
 namespace {
 
 void writeAll(const TriMesh& m) {
-    std::ostringstream a, b, c, d, e, f;
+    std::ostringstream a, b, c, d, e, f, g;
     writeTriangleNode(a, m);
     writeTriangleEle(b, m);
     writeGmsh(c, m);
     writeVtk(d, m);
     writeObj(e, m);
     writeSvg(f, m);
+    writeMedit(g, m);
+    std::istringstream medit(g.str());
+    const TriMesh fromMedit = parseMedit(medit, "rt.mesh");
+    if (fromMedit.vertices != m.vertices || fromMedit.triangles != m.triangles) std::abort();
     std::istringstream node(a.str()), ele(b.str());
     const TriMesh back = parseTriangleMesh(node, "rt.node", ele, "rt.ele");
     if (back.vertices != m.vertices || back.triangles != m.triangles || back.attributes != m.attributes) std::abort();
@@ -38,8 +43,12 @@ void diagnose(const TriMesh& m) {
         std::abort();
 }
 
-TriMesh parse(const std::string& text, bool gmsh, const MeshReadOptions& options) {
-    if (gmsh) {
+TriMesh parse(const std::string& text, std::uint8_t mode, const MeshReadOptions& options) {
+    if (mode & 4) {
+        std::istringstream in(text);
+        return parseMedit(in, "fuzz.mesh", options);
+    }
+    if (mode & 1) {
         std::istringstream in(text);
         return parseGmsh(in, "fuzz.msh", options);
     }
@@ -59,7 +68,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
     const bool unvalidated = (data[0] & 2) != 0;
     try {
-        const TriMesh m = parse(text, (data[0] & 1) != 0, {.validate = !unvalidated});
+        const TriMesh m = parse(text, data[0], {.validate = !unvalidated});
         if (unvalidated)
             diagnose(m);
         else

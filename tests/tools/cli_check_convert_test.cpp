@@ -2,6 +2,7 @@
 #include "run_cli.hpp"
 
 #include "riemesh/core/mesh_io.hpp"
+#include "riemesh/core/metric_io.hpp"
 
 #include <gtest/gtest.h>
 
@@ -74,6 +75,68 @@ TEST(CliConvert, BetweenFormats) {
         EXPECT_EQ(r.status, 0) << r.err;
         EXPECT_TRUE(fs::exists(dir + "/out." + ext));
     }
+}
+
+namespace {
+
+/// A 5 x 5 vertex grid on the unit square (MEDIT), with a metric of sizes 0.05 across x and 0.2 along y.
+void writeSquareMeshAndSol(const std::string& dir) {
+    std::ofstream mesh(dir + "/sq.mesh"), sol(dir + "/sq.sol");
+    mesh << "MeshVersionFormatted 2\nDimension 2\nVertices\n25\n";
+    sol << "MeshVersionFormatted 2\nDimension 2\nSolAtVertices\n25\n1 3\n";
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 5; ++j) {
+            mesh << j * 0.25 << " " << i * 0.25 << " 0\n";
+            sol << 400 << " 0 " << 25 << "\n";
+        }
+    mesh << "Triangles\n32\n";
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) {
+            const int a = 5 * i + j + 1;
+            mesh << a << " " << a + 1 << " " << a + 6 << " 0\n" << a << " " << a + 6 << " " << a + 5 << " 0\n";
+        }
+    mesh << "End\n";
+    sol << "End\n";
+}
+
+}  // namespace
+
+TEST(CliConvert, MetricBetweenSolMshAndNode) {
+    const std::string dir = scratchDir("convert_metric");
+    writeSquareMeshAndSol(dir);
+    auto r = runCli("convert " + dir + "/sq.mesh " + dir + "/a.msh --metric " + dir + "/sq.sol --metric-out " + dir +
+                    "/m.msh");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("25 tensors"), std::string::npos) << r.out;
+    r = runCli("convert " + dir + "/a.msh " + dir + "/b.node --metric " + dir + "/m.msh --metric-out " + dir +
+               "/m.node");
+    ASSERT_EQ(r.status, 0) << r.err;
+    r = runCli("convert " + dir + "/b.node " + dir + "/c.mesh --metric " + dir + "/m.node --metric-out " + dir +
+               "/c.sol");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto back = riemesh::core::readMeshMetric(dir + "/c.sol");
+    ASSERT_EQ(back.tensors().size(), 25u);
+    for (const auto& t : back.tensors()) EXPECT_EQ(t, riemesh::core::Tensor2(400, 0, 25));
+    // A mesh metric is a --metric everywhere: the unit mesh of sizes 0.05 x 0.2 on the unit square.
+    r = runCli("domain " + kSamples + "unit_square.poly -o " + dir + "/d.msh --metric " + dir + "/c.sol");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto d = riemesh::core::readMesh(dir + "/d.msh");
+    EXPECT_GT(d.vertexCount(), 60u);  // about 1 / (0.05 * 0.2) / 0.87 = 115 vertices
+    EXPECT_LT(d.vertexCount(), 250u);
+    // A metric file of another mesh, and a bad output name, are refused before anything is written.
+    const std::string bad = scratchDir("convert_metric_bad");
+    std::ofstream(bad + "/t.node") << "3 2 0 0\n0 0 0\n1 1 0\n2 0 1\n";
+    std::ofstream(bad + "/t.ele") << "1 3 0\n0 0 1 2\n";
+    r = runCli("convert " + bad + "/t.node " + bad + "/x.msh --metric " + dir + "/m.msh --metric-out " + bad +
+               "/x.sol");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("vertices"), std::string::npos) << r.err;
+    r = runCli("convert " + bad + "/t.node " + bad + "/x.msh --metric " + dir + "/m.msh --metric-out " + bad +
+               "/x.npy");
+    EXPECT_EQ(r.status, 2);
+    fs::remove(bad + "/t.node");
+    fs::remove(bad + "/t.ele");
+    EXPECT_TRUE(fs::is_empty(bad));
 }
 
 TEST(CliConvert, Errors) {

@@ -2,6 +2,7 @@
 
 #include "command.hpp"
 
+#include "riemesh/core/metric_io.hpp"
 #include "riemesh/core/npy.hpp"
 
 #include <cmath>
@@ -116,18 +117,27 @@ core::Point2 parsePoint(const std::string& text, const std::string& what) {
 
 void addMetricOptions(CLI::App& cmd, MetricArgs& args, bool required) {
     auto* m = cmd.add_option("--metric", args.spec,
-                             "FILE.npy (H x W x 3 tensors m11,m12,m22, or H x W scalar) or a preset: euclidean:WxH, "
-                             "constant:WxH:m11,m12,m22, sizes:WxH:size1,size2,angleDeg, rotating:WxH:ratio, "
-                             "circular:WxH:ratio");
+                             "FILE.npy (H x W x 3 tensors m11,m12,m22, or H x W scalar), a metric on a mesh "
+                             "(FILE.sol with FILE.mesh, FILE.msh or FILE.node holding m11,m12,m22 per vertex) or a "
+                             "preset: euclidean:WxH, constant:WxH:m11,m12,m22, sizes:WxH:size1,size2,angleDeg, "
+                             "rotating:WxH:ratio, circular:WxH:ratio");
     if (required) m->required();
     cmd.add_option("--origin", args.origin, "physical position x,y of node [0,0] (default 0,0)");
     cmd.add_option("--spacing", args.spacing, "physical distance between grid nodes (default 1)");
     cmd.add_option("--scalar", args.scalar,
                    "an H x W .npy holds a speed W (default; M = Id / W^2) or a cost w per unit length (M = w^2 Id)")
         ->check(namedValue(core::parseScalarKind));
+    cmd.add_option("--metric-spacing", args.meshSpacing,
+                   "a metric on a mesh is sampled on a grid over the mesh's bounding box with this spacing "
+                   "(default: half its finest size, 256 to 2048 nodes along the longer side)")
+        ->check(CLI::NonNegativeNumber);
 }
 
 core::MetricField loadMetric(const MetricArgs& args) {
+    if (core::isMeshMetricPath(args.spec)) {
+        const core::MeshMetric m = core::readMeshMetric(args.spec);
+        return m.toGrid(m.canvasFor(args.meshSpacing));
+    }
     if (args.spec.size() > 4 && args.spec.compare(args.spec.size() - 4, 4, ".npy") == 0) {
         const core::ScalarKind kind = core::parseScalarKind(args.scalar);
         if (!(args.spacing > 0) || !std::isfinite(args.spacing)) throw UsageError("--spacing must be positive");

@@ -5,6 +5,9 @@
 /// Forms (W x H nodes; "W" alone means W x W; angles in degrees from the x axis):
 ///   FILE.npy                          H x W x 3 array (m11, m12, m22), or H x W scalar field
 ///                                     read as a speed W (default; M = W^-2 Id) or a cost w (--scalar cost; M = w^2 Id)
+///   FILE.sol | FILE.msh | FILE.node   a metric on a mesh (core/metric_io.hpp; a .sol's mesh is FILE.mesh),
+///                                     interpolated log-Euclidean and sampled on a canvas over the mesh's
+///                                     bounding box (core::MeshMetric::canvasFor, --metric-spacing)
 ///   euclidean:WxH                     identity tensor
 ///   constant:WxH:m11,m12,m22          the same tensor everywhere
 ///   sizes:WxH:size1,size2,angleDeg    unit-mesh edge length size1 along angleDeg, size2 across
@@ -29,9 +32,10 @@ struct MetricArgs {
     std::string origin = "0,0";    ///< physical position of node (0, 0), "x,y"
     double spacing = 1.0;          ///< physical distance between nodes
     std::string scalar = "speed";  ///< how an H x W .npy is read: "speed" (default) or "cost" (core::parseScalarKind)
+    double meshSpacing = 0;        ///< canvas spacing for a metric on a mesh (physical units; 0 = automatic)
 };
 
-/// Adds --metric, --origin, --spacing and --scalar to `cmd`.
+/// Adds --metric, --origin, --spacing, --scalar and --metric-spacing to `cmd`.
 void addMetricOptions(CLI::App& cmd, MetricArgs& args, bool required = true);
 
 /// Builds and validates the metric. Throws core::InputError (bad file or values) or
