@@ -16,6 +16,7 @@ add_library(riemesh_core SHARED
   src/medit_io.cpp
   src/mesh_metric.cpp
   src/metric_io.cpp
+  src/metric_ops.cpp
   src/npy.cpp
   src/surface_io.cpp
 )

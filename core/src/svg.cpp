@@ -1,5 +1,7 @@
 #include "riemesh/core/svg.hpp"
 
+#include "riemesh/core/metric_svg.hpp"
+
 #include "riemesh/core/atomic_file.hpp"
 #include "riemesh/core/error.hpp"
 
@@ -75,9 +77,8 @@ void dots(std::ostream& out, const Frame& f, const std::vector<Point2>& pts, con
     out << "</g>\n";
 }
 
-}  // namespace
-
-void writeSvg(std::ostream& out, const TriMesh& mesh, const SvgOptions& o) {
+/// Checks the mesh and writes the header, its triangles and its constrained edges.
+Frame meshBody(std::ostream& out, const TriMesh& mesh, const SvgOptions& o) {
     if (!o.triangleFill.empty() && o.triangleFill.size() != mesh.triangles.size())
         throw InputError("svg: " + std::to_string(o.triangleFill.size()) + " triangle colours for " +
                          std::to_string(mesh.triangles.size()) + " triangles");
@@ -109,8 +110,42 @@ void writeSvg(std::ostream& out, const TriMesh& mesh, const SvgOptions& o) {
         }
         out << "</g>\n";
     }
+    return f;
+}
+
+}  // namespace
+
+void writeSvg(std::ostream& out, const TriMesh& mesh, const SvgOptions& o) {
+    const Frame f = meshBody(out, mesh, o);
     dots(out, f, mesh.vertices, o);
     out << "</svg>\n";
+}
+
+void writeMetricSvg(std::ostream& out, const MeshMetric& metric, const MetricSvgOptions& o) {
+    if (!(o.ellipseScale > 0) || !std::isfinite(o.ellipseScale) || o.maxEllipses == 0)
+        throw InputError("svg: ellipseScale must be positive and maxEllipses at least 1");
+    const TriMesh& mesh = metric.mesh();
+    const Frame f = meshBody(out, mesh, o.mesh);
+    const std::size_t n = mesh.vertices.size(), step = (n + o.maxEllipses - 1) / o.maxEllipses;
+    out << "<g fill=\"none\" stroke=\"" << checkedColour(o.ellipseStroke) << "\" stroke-width=\""
+        << num(o.ellipseStrokeWidthPx) << "\">\n";
+    for (std::size_t v = 0; v < n; v += step) {
+        const TensorEigen e = metric.vertex(v).eigen();
+        const Point2& p = mesh.vertices[v];
+        // Semi-axis 1/sqrt(l1) along e1 and 1/sqrt(l2) across; SVG angles turn clockwise when +y is up.
+        const double deg = (o.mesh.yUp ? -1 : 1) * e.angleRad * 180 / M_PI;
+        out << "<ellipse cx=\"" << num(f.x(p)) << "\" cy=\"" << num(f.y(p)) << "\" rx=\""
+            << num(o.ellipseScale * f.scale / std::sqrt(e.l1)) << "\" ry=\""
+            << num(o.ellipseScale * f.scale / std::sqrt(e.l2)) << "\" transform=\"rotate(" << num(deg) << " "
+            << num(f.x(p)) << " " << num(f.y(p)) << ")\"/>\n";
+    }
+    out << "</g>\n";
+    dots(out, f, mesh.vertices, o.mesh);
+    out << "</svg>\n";
+}
+
+void writeMetricSvg(const std::string& path, const MeshMetric& metric, const MetricSvgOptions& o) {
+    writeFileAtomically(path, [&](std::ostream& out) { writeMetricSvg(out, metric, o); });
 }
 
 void writeDomainSvg(std::ostream& out, const Domain& domain, const SvgOptions& o) {

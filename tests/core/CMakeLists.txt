@@ -13,3 +13,5 @@ riemesh_test(core_malformed_corpus_test malformed_corpus_test.cpp LIBS riemesh::
 riemesh_test(core_surface_io_test surface_io_test.cpp LIBS riemesh::core)
 riemesh_test(core_mesh_metric_test mesh_metric_test.cpp LIBS riemesh::core)
 riemesh_test(core_metric_io_test metric_io_test.cpp LIBS riemesh::core)
+riemesh_test(core_metric_ops_test metric_ops_test.cpp LIBS riemesh::core)
+riemesh_test(core_metric_svg_test metric_svg_test.cpp LIBS riemesh::core)

@@ -22,3 +22,4 @@ if(RIEMESH_PYTHON3)
   add_test(NAME commands_help_current
            COMMAND ${RIEMESH_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/commands_help.py --riemesh $<TARGET_FILE:riemesh> --check)
 endif()
+riemesh_cli_test(tools_cli_metric_design_test cli_metric_design_test.cpp)

@@ -10,6 +10,7 @@ add_executable(riemesh
   cmd_distance.cpp
   cmd_convert.cpp
   cmd_metric.cpp
+  metric_design.cpp
   cmd_image.cpp
   cmd_quality.cpp
   optimize_steps.cpp

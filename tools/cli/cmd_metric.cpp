@@ -5,6 +5,7 @@
 
 #include "command.hpp"
 #include "image_input.hpp"
+#include "metric_design.hpp"
 #include "outputs.hpp"
 
 #include "riemesh/core/error.hpp"
@@ -28,6 +29,7 @@ struct MetricCmdArgs {
     double vertices = 0, density = 1.0;
     imaging::ImageMetricOptions metric;
     double anisotropy = imaging::MetricBudgetOptions{}.maxAnisotropy;
+    MeshDesignArgs mesh;
 };
 
 void addMetricParams(CLI::App* cmd, MetricCmdArgs& a) {
@@ -49,20 +51,33 @@ void addMetricParams(CLI::App* cmd, MetricCmdArgs& a) {
 void registerMetric(CLI::App& app, const Context& ctx) {
     auto a = std::make_shared<MetricCmdArgs>();
     CLI::App* cmd =
-        app.add_subcommand("metric", "Compute an image metric (gradient, structure, hessian, curvature) as .npy");
-    cmd->add_option("input", a->input, "input image (any format OpenCV decodes; 8/16-bit, grey/colour, alpha)")
+        app.add_subcommand("metric",
+                           "Compute an image metric (gradient, structure, hessian, curvature) as .npy, or design a "
+                           "metric on a mesh (Lp-optimal for a field, implied; intersection, gradation) as .sol");
+    cmd->add_option("input", a->input,
+                    "input image (any format OpenCV decodes; 8/16-bit, grey/colour, alpha), or a mesh (.mesh, "
+                    ".msh, .node/.ele) for metric design")
         ->required();
     cmd->add_option("--kind", a->kind, "structure (default) | hessian | gradient | curvature | euclidean")
         ->check(namedValue(imaging::parseImageMetricKind));
-    cmd->add_option("-o,--output", a->output, "output metric, H x W x 3 .npy (m11, m12, m22)")->required();
+    cmd->add_option("-o,--output", a->output,
+                    "output metric, H x W x 3 .npy (m11, m12, m22); for a mesh input .sol, .msh or .node")
+        ->required();
     cmd->add_option("--png", a->png, "also draw the metric as ellipses over the image (PNG)");
-    cmd->add_option("-n,--vertices", a->vertices, "scale the metric to this vertex budget (overrides --density)");
+    cmd->add_option("-n,--vertices", a->vertices,
+                    "scale the metric to this vertex budget (overrides --density; mesh input: predicted vertices "
+                    "2 C / sqrt(3) of the complexity C, default the mesh's vertex count)");
     cmd->add_option("--density", a->density, "vertex budget as a percentage of the pixels")
         ->check(CLI::Range(0.0, 100.0));
     cmd->add_option("--anisotropy", a->anisotropy, "ceiling on the anisotropy ratio sqrt(l2/l1)")
         ->check(CLI::Range(1.0, 1e6));
     addMetricParams(cmd, *a);
+    addMeshDesignOptions(cmd, a->mesh);
     cmd->callback([a, &ctx]() {
+        if (isMeshInput(a->input)) {
+            runMeshDesign(a->input, a->output, a->vertices, a->mesh, ctx);
+            return;
+        }
         requireExtension("metric", a->output, ".npy", "-o");
         requireExtension("metric", a->png, ".png", "--png");
         a->metric.kind = imaging::parseImageMetricKind(a->kind);

@@ -4,6 +4,7 @@
 /// 2 usage error (unknown command or option, with the closest valid one suggested).
 
 #include "command.hpp"
+#include "metric_design.hpp"
 #include "suggest.hpp"
 
 #include "riemesh/core/error.hpp"

@@ -1,0 +1,341 @@
+#include "riemesh/core/metric_ops.hpp"
+
+#include "riemesh/core/error.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace riemesh::core {
+
+Tensor2 intersectMetrics(const Tensor2& a, const Tensor2& b) {
+    // In the basis of a^{-1/2}: a becomes Id, b becomes S; keep the larger of 1 and S's eigenvalues.
+    const Eigen::Matrix2d h = a.sqrt().matrix();
+    const Eigen::Matrix2d hi = h.inverse();
+    const TensorEigen s = Tensor2::fromMatrix(hi * b.matrix() * hi).eigen();
+    const Tensor2 d = Tensor2::fromEigen(std::max(1.0, s.l1), std::max(1.0, s.l2), s.angleRad);
+    return Tensor2::fromMatrix(h * d.matrix() * h);
+}
+
+MetricField intersectMetrics(const MetricField& a, const MetricField& b) {
+    const GridGeometry &ga = a.geometry(), &gb = b.geometry();
+    if (ga.width != gb.width || ga.height != gb.height || ga.origin != gb.origin || ga.spacing != gb.spacing)
+        throw InputError("metric intersection: the two grid metrics have different node grids");
+    Grid2<Tensor2> t(ga);
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = intersectMetrics(a.node(i), b.node(i));
+    return MetricField(std::move(t));
+}
+
+MeshMetric intersectMetrics(const MeshMetric& a, const MeshMetric& b) {
+    if (a.tensors().size() != b.tensors().size())
+        throw InputError("metric intersection: the metrics have " + std::to_string(a.tensors().size()) + " and " +
+                         std::to_string(b.tensors().size()) + " vertices");
+    std::vector<Tensor2> t(a.tensors().size());
+    for (std::size_t v = 0; v < t.size(); ++v) t[v] = intersectMetrics(a.vertex(v), b.vertex(v));
+    return MeshMetric(a.mesh(), std::move(t), "metric intersection");
+}
+
+namespace {
+
+double frobenius(const Tensor2& t) { return std::sqrt(t.m11 * t.m11 + 2 * t.m12 * t.m12 + t.m22 * t.m22); }
+
+/// M(q) <- M(q) ∩ grown M(p); true when M(q) changed by more than the tolerance.
+bool growInto(const Point2& p, const Point2& q, const Tensor2& mp, Tensor2& mq, double logBeta, double tol) {
+    const double eta = 1 + mp.norm(q - p) * logBeta;
+    const Tensor2 n = intersectMetrics(mq, mp * (1 / (eta * eta)));
+    if (frobenius(n - mq) <= tol * frobenius(mq)) return false;
+    mq = n;
+    return true;
+}
+
+}  // namespace
+
+GradationStats gradeTensors(const std::vector<Point2>& pos, const std::vector<std::array<int, 2>>& edges,
+                            std::vector<Tensor2>& t, const GradationOptions& o) {
+    if (!(o.beta > 1) || !std::isfinite(o.beta))
+        throw InputError("gradation: beta must be a finite number > 1, got " + std::to_string(o.beta));
+    if (pos.size() != t.size()) throw InputError("gradation: one tensor per point is needed");
+    const double logBeta = std::log(o.beta);
+    std::vector<char> changed(t.size(), 0);
+    GradationStats s;
+    s.stop = GradationStop::MaxSweeps;
+    for (s.sweeps = 1; s.sweeps <= o.maxSweeps; ++s.sweeps) {
+        bool any = false;
+        for (const auto& [a, b] : edges) {
+            const std::size_t ia = std::size_t(a), ib = std::size_t(b);
+            if (growInto(pos[ia], pos[ib], t[ia], t[ib], logBeta, o.relativeTolerance)) any = changed[ib] = 1;
+            if (growInto(pos[ib], pos[ia], t[ib], t[ia], logBeta, o.relativeTolerance)) any = changed[ia] = 1;
+        }
+        if (!any) {
+            s.stop = GradationStop::Converged;
+            break;
+        }
+    }
+    s.sweeps = std::min(s.sweeps, o.maxSweeps);
+    s.changedTensors = std::size_t(std::count(changed.begin(), changed.end(), 1));
+    return s;
+}
+
+std::vector<std::array<int, 2>> meshEdges(const TriMesh& mesh) {
+    std::vector<std::array<int, 2>> e;
+    e.reserve(mesh.triangles.size() * 3);
+    for (const auto& tri : mesh.triangles)
+        for (int k = 0; k < 3; ++k)
+            e.push_back({std::min(tri[k], tri[(k + 1) % 3]), std::max(tri[k], tri[(k + 1) % 3])});
+    std::sort(e.begin(), e.end());
+    e.erase(std::unique(e.begin(), e.end()), e.end());
+    return e;
+}
+
+GradedMeshMetric gradeMetric(const MeshMetric& metric, const GradationOptions& options) {
+    std::vector<Tensor2> t = metric.tensors();
+    const GradationStats s = gradeTensors(metric.mesh().vertices, meshEdges(metric.mesh()), t, options);
+    return {MeshMetric(metric.mesh(), std::move(t), "graded metric"), s};
+}
+
+GradedMetricField gradeMetric(const MetricField& metric, const GradationOptions& options) {
+    const GridGeometry& g = metric.geometry();
+    std::vector<Point2> pos(g.size());
+    std::vector<Tensor2> t(g.size());
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        pos[i] = g.position(i);
+        t[i] = metric.node(i);
+    }
+    std::vector<std::array<int, 2>> edges;
+    for (int r = 0; r < g.height; ++r)
+        for (int c = 0; c < g.width; ++c) {
+            const int i = int(g.index(r, c));
+            for (const auto& [dr, dc] : {std::pair{0, 1}, {1, 0}, {1, 1}, {1, -1}})
+                if (g.inBounds(r + dr, c + dc)) edges.push_back({i, int(g.index(r + dr, c + dc))});
+        }
+    const GradationStats s = gradeTensors(pos, edges, t, options);
+    Grid2<Tensor2> out(g);
+    for (std::size_t i = 0; i < g.size(); ++i) out[i] = t[i];
+    return {MetricField(std::move(out)), s};
+}
+
+Tensor2 absoluteHessian(const Tensor2& h, double minEigenvalue, double maxEigenvalue) {
+    const TensorEigen e = h.eigen();
+    const auto clamp = [&](double l) { return std::min(std::max(std::abs(l), minEigenvalue), maxEigenvalue); };
+    return Tensor2::fromEigen(clamp(e.l1), clamp(e.l2), e.angleRad);
+}
+
+namespace {
+
+/// Vertex neighbours of every vertex (sorted, without the vertex itself).
+std::vector<std::vector<int>> vertexNeighbours(const TriMesh& mesh) {
+    std::vector<std::vector<int>> nb(mesh.vertices.size());
+    for (const auto& [a, b] : meshEdges(mesh)) {
+        nb[std::size_t(a)].push_back(b);
+        nb[std::size_t(b)].push_back(a);
+    }
+    return nb;
+}
+
+/// The patch of v: its 1-ring, grown to the 2-ring when it has fewer than 6 vertices.
+std::vector<int> patchOf(const std::vector<std::vector<int>>& nb, int v) {
+    std::vector<int> p = nb[std::size_t(v)];
+    if (p.size() >= 6) return p;
+    std::set<int> grown(p.begin(), p.end());
+    for (int w : p) grown.insert(nb[std::size_t(w)].begin(), nb[std::size_t(w)].end());
+    grown.erase(v);
+    return {grown.begin(), grown.end()};
+}
+
+}  // namespace
+
+RecoveredDerivatives recoverDerivatives(const TriMesh& mesh, const std::vector<double>& values) {
+    if (values.size() != mesh.vertices.size())
+        throw InputError("Hessian recovery: " + std::to_string(values.size()) + " values for " +
+                         std::to_string(mesh.vertices.size()) + " vertices");
+    const auto nb = vertexNeighbours(mesh);
+    RecoveredDerivatives r;
+    r.gradient.resize(values.size());
+    r.hessian.resize(values.size());
+    for (int v = 0; v < int(values.size()); ++v) {
+        const std::vector<int> patch = patchOf(nb, v);
+        const Point2& x0 = mesh.vertices[std::size_t(v)];
+        double h = 0;
+        for (int w : patch) h = std::max(h, (mesh.vertices[std::size_t(w)] - x0).norm());
+        Eigen::MatrixXd a(Eigen::Index(patch.size()), 5);
+        Eigen::VectorXd rhs(Eigen::Index(patch.size()));
+        for (std::size_t k = 0; k < patch.size(); ++k) {
+            const Point2 d = (mesh.vertices[std::size_t(patch[k])] - x0) / h;  // scaled for conditioning
+            a.row(Eigen::Index(k)) << d.x(), d.y(), 0.5 * d.x() * d.x(), d.x() * d.y(), 0.5 * d.y() * d.y();
+            rhs(Eigen::Index(k)) = values[std::size_t(patch[k])] - values[std::size_t(v)];
+        }
+        const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
+        if (patch.size() < 5 || qr.rank() < 5)
+            throw InputError("Hessian recovery: the patch of vertex " + std::to_string(v) + " (" +
+                             std::to_string(patch.size()) + " neighbours) cannot determine a quadratic");
+        const Eigen::VectorXd c = qr.solve(rhs);
+        r.gradient[std::size_t(v)] = Point2(c(0), c(1)) / h;
+        r.hessian[std::size_t(v)] = Tensor2(c(2), c(3), c(4)) * (1 / (h * h));
+    }
+    return r;
+}
+
+RecoveredDerivatives recoverDerivatives(const Grid2<double>& f) {
+    const GridGeometry& g = f.geometry();
+    if (g.width < 3 || g.height < 3) throw InputError("Hessian recovery: the grid needs at least 3 x 3 nodes");
+    const double h = g.spacing;
+    const auto u = [&](int r, int c) { return f(r, c); };
+    // First derivative along one axis at index i of n samples s(i): central, or one-sided of order 2.
+    const auto d1 = [&](auto s, int i, int n) {
+        if (i == 0) return (-3 * s(0) + 4 * s(1) - s(2)) / (2 * h);
+        if (i == n - 1) return (3 * s(n - 1) - 4 * s(n - 2) + s(n - 3)) / (2 * h);
+        return (s(i + 1) - s(i - 1)) / (2 * h);
+    };
+    RecoveredDerivatives r;
+    r.gradient.resize(g.size());
+    r.hessian.resize(g.size());
+    for (int row = 0; row < g.height; ++row)
+        for (int col = 0; col < g.width; ++col) {
+            const std::size_t i = g.index(row, col);
+            r.gradient[i] = {d1([&](int c) { return u(row, c); }, col, g.width),
+                             d1([&](int q) { return u(q, col); }, row, g.height)};
+            // Second derivatives at the nearest interior node (exact for quadratics).
+            const int rr = std::clamp(row, 1, g.height - 2), cc = std::clamp(col, 1, g.width - 2);
+            const double uxx = (u(rr, cc + 1) - 2 * u(rr, cc) + u(rr, cc - 1)) / (h * h);
+            const double uyy = (u(rr + 1, cc) - 2 * u(rr, cc) + u(rr - 1, cc)) / (h * h);
+            const double uxy =
+                (u(rr + 1, cc + 1) - u(rr + 1, cc - 1) - u(rr - 1, cc + 1) + u(rr - 1, cc - 1)) / (4 * h * h);
+            r.hessian[i] = {uxx, uxy, uyy};
+        }
+    return r;
+}
+
+std::vector<Tensor2> lpMetric(const std::vector<Tensor2>& hessians, const std::vector<double>& area,
+                              const LpMetricOptions& o) {
+    if (hessians.size() != area.size()) throw InputError("Lp metric: one area per Hessian is needed");
+    if (!(o.p >= 1) || !std::isfinite(o.p)) throw InputError("Lp metric: the norm p must be >= 1");
+    if (!(o.vertices >= 3) || !std::isfinite(o.vertices)) throw InputError("Lp metric: the vertex target must be >= 3");
+    if (!(o.hmin >= 0) || !(o.hmax > o.hmin)) throw InputError("Lp metric: sizes need 0 <= hmin < hmax");
+    if (!(o.maxAnisotropy >= 1)) throw InputError("Lp metric: maxAnisotropy must be >= 1");
+    double largest = 0;
+    for (const Tensor2& h : hessians) {
+        const TensorEigen e = h.eigen();
+        largest = std::max({largest, std::abs(e.l1), std::abs(e.l2)});
+    }
+    if (!(largest > 0)) largest = 1;  // a linear field: every direction equally (un)important
+    const double floor = o.relativeFloor * largest;
+    // M_i = D s_i |H_i|, s_i = det(|H_i|)^(-1/(2p+2)).
+    std::vector<Tensor2> base(hessians.size());
+    for (std::size_t i = 0; i < hessians.size(); ++i) {
+        const Tensor2 a = absoluteHessian(hessians[i], floor, std::numeric_limits<double>::infinity());
+        base[i] = a * std::pow(a.det(), -1 / (2 * o.p + 2));
+    }
+    const double lmin = std::isfinite(o.hmax) ? 1 / (o.hmax * o.hmax) : 0;
+    const double lmax = o.hmin > 0 ? 1 / (o.hmin * o.hmin) : std::numeric_limits<double>::infinity();
+    const double target = o.vertices * std::sqrt(3.0) / 2;
+    std::vector<Tensor2> m(base.size());
+    // D by fixed point: the size bounds change the complexity, so rescale until it is the target.
+    double d = 1;
+    for (int it = 0; it < 30; ++it) {
+        double c = 0;
+        for (std::size_t i = 0; i < base.size(); ++i) {
+            m[i] = absoluteHessian(base[i] * d, lmin, lmax);
+            if (std::isfinite(o.maxAnisotropy)) {
+                const TensorEigen e = m[i].eigen();
+                const double r2 = o.maxAnisotropy * o.maxAnisotropy;
+                if (e.l2 > r2 * e.l1) m[i] = Tensor2::fromEigen(e.l2 / r2, e.l2, e.angleRad);
+            }
+            c += area[i] * std::sqrt(m[i].det());
+        }
+        if (!(c > 0)) throw InputError("Lp metric: the domain has no area");
+        if (std::abs(c / target - 1) < 1e-6) break;
+        d *= target / c;
+    }
+    return m;
+}
+
+std::vector<double> vertexAreas(const TriMesh& mesh) {
+    std::vector<double> a(mesh.vertices.size(), 0);
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+        for (int v : mesh.triangles[t]) a[std::size_t(v)] += std::abs(mesh.doubleArea(t)) / 6;
+    return a;
+}
+
+namespace {
+
+/// Trapezoid weights of the grid nodes (spacing^2 inside, half on edges, a quarter at corners).
+std::vector<double> nodeAreas(const GridGeometry& g) {
+    std::vector<double> a(g.size());
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        const int r = g.rowOf(i), c = g.colOf(i);
+        a[i] = g.spacing * g.spacing * ((r == 0 || r == g.height - 1) ? 0.5 : 1) *
+               ((c == 0 || c == g.width - 1) ? 0.5 : 1);
+    }
+    return a;
+}
+
+}  // namespace
+
+MeshMetric lpMetric(const TriMesh& mesh, const std::vector<double>& values, const LpMetricOptions& options) {
+    const RecoveredDerivatives d = recoverDerivatives(mesh, values);
+    TriMesh plain = mesh;
+    plain.attributeCount = 0;
+    plain.attributes.clear();
+    return MeshMetric(std::move(plain), lpMetric(d.hessian, vertexAreas(mesh), options), "Lp metric");
+}
+
+MetricField lpMetric(const Grid2<double>& field, const LpMetricOptions& options) {
+    const RecoveredDerivatives d = recoverDerivatives(field);
+    const std::vector<Tensor2> m = lpMetric(d.hessian, nodeAreas(field.geometry()), options);
+    Grid2<Tensor2> t(field.geometry());
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = m[i];
+    return MetricField(std::move(t));
+}
+
+double metricComplexity(const MeshMetric& metric) {
+    const std::vector<double> a = vertexAreas(metric.mesh());
+    double c = 0;
+    for (std::size_t v = 0; v < a.size(); ++v) c += a[v] * std::sqrt(metric.vertex(v).det());
+    return c;
+}
+
+double metricComplexity(const MetricField& metric) {
+    const std::vector<double> a = nodeAreas(metric.geometry());
+    double c = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) c += a[i] * std::sqrt(metric.node(i).det());
+    return c;
+}
+
+Tensor2 impliedTensor(const Point2& a, const Point2& b, const Point2& c) {
+    Eigen::Matrix3d m;
+    const Point2 e[3] = {b - a, c - b, a - c};
+    for (int k = 0; k < 3; ++k) m.row(k) << e[k].x() * e[k].x(), 2 * e[k].x() * e[k].y(), e[k].y() * e[k].y();
+    const Eigen::Vector3d x = m.fullPivLu().solve(Eigen::Vector3d::Ones());
+    const Tensor2 t(x(0), x(1), x(2));
+    if (!t.isSPD() || !(std::abs(orient2d(a, b, c)) > 0)) throw InputError("implied metric: a degenerate triangle");
+    return t;
+}
+
+MeshMetric impliedMetric(const TriMesh& mesh) {
+    std::vector<Tensor2> sum(mesh.vertices.size(), Tensor2(0, 0, 0));
+    std::vector<double> weight(mesh.vertices.size(), 0);
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const auto& tri = mesh.triangles[t];
+        const Tensor2 l =
+            tensorLog(impliedTensor(mesh.vertices[std::size_t(tri[0])], mesh.vertices[std::size_t(tri[1])],
+                                    mesh.vertices[std::size_t(tri[2])]));
+        const double w = std::abs(mesh.doubleArea(t));
+        for (int v : tri) {
+            sum[std::size_t(v)] = sum[std::size_t(v)] + w * l;
+            weight[std::size_t(v)] += w;
+        }
+    }
+    std::vector<Tensor2> m(sum.size());
+    for (std::size_t v = 0; v < m.size(); ++v) {
+        if (!(weight[v] > 0)) throw InputError("implied metric: vertex " + std::to_string(v) + " is in no triangle");
+        m[v] = tensorExp(sum[v] * (1 / weight[v]));
+    }
+    TriMesh plain = mesh;
+    plain.attributeCount = 0;
+    plain.attributes.clear();
+    return MeshMetric(std::move(plain), std::move(m), "implied metric");
+}
+
+}  // namespace riemesh::core

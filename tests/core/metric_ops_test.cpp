@@ -1,0 +1,217 @@
+#include "riemesh/core/error.hpp"
+#include "riemesh/core/metric_ops.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace riemesh::core;
+
+namespace {
+
+/// An n x n grid of squares on [0,1]^2 with jittered interior vertices, two ccw triangles each.
+TriMesh squareMesh(int n, double jitter = 0, unsigned seed = 1) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-jitter, jitter);
+    TriMesh m;
+    for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) {
+            const bool inside = i > 0 && j > 0 && i < n && j < n;
+            m.vertices.emplace_back((j + (inside ? u(rng) : 0)) / n, (i + (inside ? u(rng) : 0)) / n);
+        }
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            const int a = i * (n + 1) + j;
+            m.triangles.push_back({a, a + 1, a + n + 2});
+            m.triangles.push_back({a, a + n + 2, a + n + 1});
+        }
+    return m;
+}
+
+Tensor2 randomTensor(std::mt19937& rng) {
+    std::uniform_real_distribution<double> logL(-4, 4), angle(-M_PI, M_PI);
+    return Tensor2::fromEigen(std::exp(logL(rng)), std::exp(logL(rng)), angle(rng));
+}
+
+double relDiff(const Tensor2& a, const Tensor2& b) {
+    const Tensor2 d = a - b;
+    return std::sqrt(d.m11 * d.m11 + 2 * d.m12 * d.m12 + d.m22 * d.m22) /
+           std::sqrt(a.m11 * a.m11 + 2 * a.m12 * a.m12 + a.m22 * a.m22);
+}
+
+/// Smallest eigenvalue of a^{-1/2} b a^{-1/2}: b >= s a in the SPD order.
+double smallestRatio(const Tensor2& a, const Tensor2& b) {
+    const Eigen::Matrix2d h = a.sqrt().inverse().matrix();
+    return Tensor2::fromMatrix(h * b.matrix() * h).eigen().l1;
+}
+
+}  // namespace
+
+TEST(MetricOps, IntersectionIsCommutativeIdempotentAndInsideBoth) {
+    std::mt19937 rng(7);
+    for (int k = 0; k < 500; ++k) {
+        const Tensor2 a = randomTensor(rng), b = randomTensor(rng);
+        const Tensor2 ab = intersectMetrics(a, b), ba = intersectMetrics(b, a);
+        EXPECT_LT(relDiff(ab, ba), 1e-9);
+        EXPECT_LT(relDiff(intersectMetrics(a, a), a), 1e-12);
+        // Unit ball of ab inside both: ab >= a and ab >= b, with equality in some direction.
+        EXPECT_GT(smallestRatio(a, ab), 1 - 1e-9);
+        EXPECT_GT(smallestRatio(b, ab), 1 - 1e-9);
+        EXPECT_LT(std::min(smallestRatio(a, ab), smallestRatio(b, ab)), 1 + 1e-9);
+        // The finer metric wins outright: a ∩ (a + b) = a + b.
+        EXPECT_LT(relDiff(intersectMetrics(a, a + b), a + b), 1e-9);
+    }
+    // Same axes: the larger eigenvalue per axis.
+    EXPECT_LT(relDiff(intersectMetrics(Tensor2(4, 0, 1), Tensor2(1, 0, 9)), Tensor2(4, 0, 9)), 1e-14);
+}
+
+TEST(MetricOps, IntersectionOfFieldsAndMeshMetrics) {
+    GridGeometry g{3, 2, {0, 0}, 1.0};
+    const MetricField a = MetricField::constant(g, {4, 0, 1}), b = MetricField::constant(g, {1, 0, 9});
+    EXPECT_LT(relDiff(intersectMetrics(a, b).node(4), Tensor2(4, 0, 9)), 1e-14);
+    GridGeometry other = g;
+    other.spacing = 2;
+    EXPECT_THROW(intersectMetrics(a, MetricField::constant(other, {1, 0, 1})), InputError);
+    const TriMesh mesh = squareMesh(2);
+    const MeshMetric ma(mesh, std::vector<Tensor2>(9, {4, 0, 1})), mb(mesh, std::vector<Tensor2>(9, {1, 0, 9}));
+    EXPECT_LT(relDiff(intersectMetrics(ma, mb).vertex(3), Tensor2(4, 0, 9)), 1e-14);
+}
+
+namespace {
+
+/// Every edge satisfies the gradation bound in both directions: M(q) >= (1 + l ln beta)^-2 M(p).
+void expectGraded(const std::vector<Point2>& pos, const std::vector<std::array<int, 2>>& edges,
+                  const std::vector<Tensor2>& t, double beta, double tol) {
+    for (const auto& [a, b] : edges)
+        for (const auto& [p, q] : {std::pair{a, b}, {b, a}}) {
+            const Tensor2& mp = t[std::size_t(p)];
+            const double eta = 1 + mp.norm(pos[std::size_t(q)] - pos[std::size_t(p)]) * std::log(beta);
+            ASSERT_GT(smallestRatio(mp, t[std::size_t(q)]) * eta * eta, 1 - tol) << p << " -> " << q;
+        }
+}
+
+}  // namespace
+
+TEST(MetricOps, GradationLeavesAGradedMetricAndBoundsEveryEdge) {
+    const TriMesh mesh = squareMesh(12, 0.3);
+    // A smooth metric already within the bound is left exactly as it is.
+    std::vector<Tensor2> smooth;
+    for (const Point2& p : mesh.vertices) smooth.push_back(Tensor2::fromSizes(0.2 + 0.01 * p.x(), 0.3, 0.1 * p.y()));
+    const GradedMeshMetric same = gradeMetric(MeshMetric(mesh, smooth), {.beta = 1.5});
+    EXPECT_EQ(same.stats.changedTensors, 0u);
+    EXPECT_EQ(same.stats.stop, GradationStop::Converged);
+    EXPECT_EQ(same.metric.tensors(), smooth);
+    // Random sizes over 4 orders of magnitude: after gradation every edge is within the bound,
+    // the result is finer than the input, and grading it again changes nothing.
+    std::mt19937 rng(3);
+    std::vector<Tensor2> wild;
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) wild.push_back(randomTensor(rng));
+    const GradedMeshMetric g = gradeMetric(MeshMetric(mesh, wild), {.beta = 1.3});
+    EXPECT_EQ(g.stats.stop, GradationStop::Converged);
+    EXPECT_GT(g.stats.changedTensors, 10u);
+    expectGraded(mesh.vertices, meshEdges(mesh), g.metric.tensors(), 1.3, 1e-6);
+    for (std::size_t v = 0; v < wild.size(); ++v) EXPECT_GT(smallestRatio(wild[v], g.metric.vertex(v)), 1 - 1e-9);
+    EXPECT_EQ(gradeMetric(g.metric, {.beta = 1.3}).stats.changedTensors, 0u);
+    EXPECT_THROW(gradeMetric(MeshMetric(mesh, wild), {.beta = 1}), InputError);
+}
+
+TEST(MetricOps, GradationOnAGrid) {
+    GridGeometry geo{20, 15, {0, 0}, 0.1};
+    Grid2<Tensor2> t(geo, Tensor2::isotropic(1));
+    t(7, 9) = Tensor2::fromSizes(0.001, 0.01, 0.4);  // a spike of fine size
+    const GradedMetricField g = gradeMetric(MetricField(t), {.beta = 2});
+    std::vector<Point2> pos;
+    std::vector<Tensor2> out;
+    for (std::size_t i = 0; i < geo.size(); ++i) {
+        pos.push_back(geo.position(i));
+        out.push_back(g.metric.node(i));
+    }
+    std::vector<std::array<int, 2>> edges;
+    for (int r = 0; r < geo.height; ++r)
+        for (int c = 0; c + 1 < geo.width; ++c) edges.push_back({int(geo.index(r, c)), int(geo.index(r, c + 1))});
+    expectGraded(pos, edges, out, 2, 1e-6);
+    EXPECT_EQ(g.metric.node(7, 9), t(7, 9));          // the finest tensor is kept
+    EXPECT_GT(g.metric.node(7, 10).eigen().l2, 100);  // its neighbours are made finer
+}
+
+TEST(MetricOps, HessianOfAQuadraticIsExact) {
+    const TriMesh mesh = squareMesh(6, 0.35, 5);
+    const auto u = [](const Point2& p) {
+        return 3 + 2 * p.x() - p.y() + 0.5 * 5 * p.x() * p.x() - 1.5 * p.x() * p.y() + 0.5 * 0.7 * p.y() * p.y();
+    };
+    std::vector<double> values;
+    for (const Point2& p : mesh.vertices) values.push_back(u(p));
+    const RecoveredDerivatives d = recoverDerivatives(mesh, values);
+    for (std::size_t v = 0; v < values.size(); ++v) {
+        const Point2& p = mesh.vertices[v];
+        EXPECT_LT(relDiff(d.hessian[v], Tensor2(5, -1.5, 0.7)), 1e-9) << v;
+        EXPECT_NEAR(d.gradient[v].x(), 2 + 5 * p.x() - 1.5 * p.y(), 1e-9);
+        EXPECT_NEAR(d.gradient[v].y(), -1 - 1.5 * p.x() + 0.7 * p.y(), 1e-9);
+    }
+    GridGeometry geo{9, 7, {-1, 0.5}, 0.25};
+    Grid2<double> f(geo);
+    for (std::size_t i = 0; i < geo.size(); ++i) f[i] = u(geo.position(i));
+    const RecoveredDerivatives dg = recoverDerivatives(f);
+    for (std::size_t i = 0; i < geo.size(); ++i) {
+        EXPECT_LT(relDiff(dg.hessian[i], Tensor2(5, -1.5, 0.7)), 1e-9) << i;
+        EXPECT_NEAR(dg.gradient[i].x(), 2 + 5 * geo.position(i).x() - 1.5 * geo.position(i).y(), 1e-9);
+    }
+    EXPECT_THROW(recoverDerivatives(mesh, std::vector<double>(3)), InputError);
+}
+
+TEST(MetricOps, AbsoluteHessianClampsEigenvalues) {
+    const Tensor2 h = Tensor2::fromEigen(-8, 0.001, 0.3);
+    const TensorEigen e = absoluteHessian(h, 0.01, 5).eigen();
+    EXPECT_NEAR(e.l1, 0.01, 1e-12);
+    EXPECT_NEAR(e.l2, 5, 1e-12);
+}
+
+TEST(MetricOps, LpMetricHitsTheComplexityAndFollowsTheFormula) {
+    const TriMesh mesh = squareMesh(10, 0.3, 9);
+    std::vector<double> values;
+    for (const Point2& p : mesh.vertices) values.push_back(std::exp(2 * p.x()) + 3 * p.y() * p.y());
+    for (double p : {1.0, 2.0, 4.0}) {
+        const MeshMetric m = lpMetric(mesh, values, {.p = p, .vertices = 2000});
+        EXPECT_NEAR(metricComplexity(m), 2000 * std::sqrt(3.0) / 2, 1e-3);
+        // M / |H| is the scalar D det(|H|)^(-1/(2p+2)) at every vertex.
+        const RecoveredDerivatives d = recoverDerivatives(mesh, values);
+        const Tensor2 h0 = absoluteHessian(d.hessian[0], 0, 1e300), h1 = absoluteHessian(d.hessian[50], 0, 1e300);
+        const double s0 = m.vertex(0).m11 / h0.m11, s1 = m.vertex(50).m11 / h1.m11;
+        EXPECT_NEAR(s0 / s1, std::pow(h0.det() / h1.det(), -1 / (2 * p + 2)), 1e-9 * s0 / s1);
+    }
+    // Size bounds hold and the complexity is still met.
+    const MeshMetric b = lpMetric(mesh, values, {.vertices = 500, .hmin = 0.03, .hmax = 0.08});
+    for (const Tensor2& t : b.tensors()) {
+        EXPECT_LE(t.eigen().l2, 1 / (0.03 * 0.03) * (1 + 1e-9));
+        EXPECT_GE(t.eigen().l1, 1 / (0.08 * 0.08) * (1 - 1e-9));
+    }
+    EXPECT_NEAR(metricComplexity(b), 500 * std::sqrt(3.0) / 2, 1e-3);
+    const MeshMetric capped = lpMetric(mesh, values, {.vertices = 500, .maxAnisotropy = 2});
+    for (const Tensor2& t : capped.tensors()) EXPECT_LE(t.anisotropy(), 2 * (1 + 1e-9));
+    EXPECT_NEAR(metricComplexity(capped), 500 * std::sqrt(3.0) / 2, 1e-3);
+    // On a grid: a quadratic has a constant Hessian, so the metric is c |H| everywhere.
+    GridGeometry geo{11, 11, {0, 0}, 0.1};
+    Grid2<double> f(geo);
+    for (std::size_t i = 0; i < geo.size(); ++i)
+        f[i] = 4 * geo.position(i).x() * geo.position(i).x() + geo.position(i).y() * geo.position(i).y();
+    const MetricField g = lpMetric(f, {.vertices = 300});
+    EXPECT_NEAR(metricComplexity(g), 300 * std::sqrt(3.0) / 2, 1e-3);
+    const double c = 300 * std::sqrt(3.0) / 2;  // area 1: sqrt(det M) = c
+    EXPECT_LT(relDiff(g.node(17), Tensor2(8, 0, 2) * (c / 4)), 1e-9);
+}
+
+TEST(MetricOps, AMeshIsAUnitMeshOfItsImpliedMetric) {
+    const Point2 a(0.1, 0.2), b(0.5, 0.25), c(0.2, 0.9);
+    const Tensor2 t = impliedTensor(a, b, c);
+    EXPECT_NEAR(t.norm(b - a), 1, 1e-12);
+    EXPECT_NEAR(t.norm(c - b), 1, 1e-12);
+    EXPECT_NEAR(t.norm(a - c), 1, 1e-12);
+    // All triangles of the split-square mesh have the same shape: every vertex gets their tensor.
+    const TriMesh mesh = squareMesh(5);
+    const MeshMetric m = impliedMetric(mesh);
+    const Tensor2 k = impliedTensor(mesh.vertices[0], mesh.vertices[1], mesh.vertices[7]);
+    for (const Tensor2& v : m.tensors()) EXPECT_LT(relDiff(v, k), 1e-12);
+    EXPECT_NEAR(metricComplexity(m), 50 * std::sqrt(3.0) / 4, 1e-9);  // 50 unit equilateral triangles
+    EXPECT_THROW(impliedTensor(a, b, a + 2 * (b - a)), InputError);
+}

@@ -1,0 +1,80 @@
+// `riemesh metric MESH ...`: metric design on a mesh.
+#include "run_cli.hpp"
+
+#include "riemesh/core/mesh_io.hpp"
+#include "riemesh/core/metric_io.hpp"
+#include "riemesh/core/metric_ops.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+using riemesh::test::runCli;
+using riemesh::test::scratchDir;
+namespace core = riemesh::core;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A 9 x 9 vertex grid on the unit square with the field u = x^2 + 10 y^2 as attribute 0.
+std::string writeFieldMesh(const std::string& dir) {
+    core::TriMesh m;
+    const int n = 8;
+    for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) m.vertices.emplace_back(double(j) / n, double(i) / n);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            const int a = i * (n + 1) + j;
+            m.triangles.push_back({a, a + 1, a + n + 2});
+            m.triangles.push_back({a, a + n + 2, a + n + 1});
+        }
+    m.attributeCount = 1;
+    for (const auto& p : m.vertices) m.attributes.push_back(p.x() * p.x() + 10 * p.y() * p.y());
+    core::writeMesh(dir + "/sq.node", m);
+    return dir + "/sq.node";
+}
+
+}  // namespace
+
+TEST(CliMetricDesign, LpMetricOfAFieldThenIntersectionAndGradation) {
+    const std::string dir = scratchDir("metric_design");
+    const std::string mesh = writeFieldMesh(dir);
+    auto r = runCli("metric " + mesh + " --field-from-mesh 0 -n 500 -o " + dir + "/m.sol");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("predicted 500 vertices"), std::string::npos) << r.out;
+    const core::MeshMetric m = core::readMeshMetric(dir + "/m.sol", mesh);
+    // A quadratic: |H| = diag(2, 20) everywhere, so M = c diag(2, 20) with sqrt(det M) = 500 sqrt(3) / 2.
+    const double c = 500 * std::sqrt(3.0) / 2 / std::sqrt(40.0);
+    for (const auto& t : m.tensors()) {
+        EXPECT_NEAR(t.m11, 2 * c, 1e-6 * c);
+        EXPECT_NEAR(t.m12, 0, 1e-6 * c);
+        EXPECT_NEAR(t.m22, 20 * c, 1e-6 * c);
+    }
+    // Implied metric, intersected with the Lp one and graded: finer than both, within the bound.
+    r = runCli("metric " + mesh + " --implied -o " + dir + "/i.msh --intersect " + dir + "/m.sol --gradation 1.2");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("gradation 1.2"), std::string::npos) << r.out;
+    const core::MeshMetric g = core::readMeshMetric(dir + "/i.msh");
+    const core::MeshMetric implied = core::impliedMetric(core::readMesh(mesh));
+    for (std::size_t v = 0; v < g.tensors().size(); ++v) {
+        EXPECT_GE(g.vertex(v).m22, m.vertex(v).m22 * (1 - 1e-9));
+        EXPECT_GE(g.vertex(v).m11, implied.vertex(v).m11 * (1 - 1e-9));
+    }
+    EXPECT_EQ(core::gradeMetric(g, {.beta = 1.2}).stats.changedTensors, 0u);
+}
+
+TEST(CliMetricDesign, Errors) {
+    const std::string dir = scratchDir("metric_design_bad");
+    const std::string mesh = writeFieldMesh(dir);
+    auto r = runCli("metric " + mesh + " -o " + dir + "/m.sol");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("exactly one of --field, --field-from-mesh, --implied"), std::string::npos) << r.err;
+    r = runCli("metric " + mesh + " --field-from-mesh 3 -o " + dir + "/m.sol");
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.err.find("the mesh has 1 vertex attributes"), std::string::npos) << r.err;
+    r = runCli("metric " + mesh + " --implied -o " + dir + "/m.npy");
+    EXPECT_EQ(r.status, 2);
+    EXPECT_FALSE(fs::exists(dir + "/m.sol"));
+    EXPECT_FALSE(fs::exists(dir + "/m.npy"));
+}
