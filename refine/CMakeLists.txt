@@ -19,6 +19,7 @@ add_library(riemesh_refine SHARED
   src/domain_steps.cpp
   src/mesh_optimization.cpp
   src/reference_mesher.cpp
+  src/adapt.cpp
 )
 riemesh_library(riemesh_refine refine)
 target_link_libraries(riemesh_refine PUBLIC riemesh::core riemesh::fastmarch

@@ -11,6 +11,7 @@ add_executable(riemesh
   cmd_convert.cpp
   cmd_metric.cpp
   metric_design.cpp
+  cmd_adapt.cpp
   cmd_image.cpp
   cmd_quality.cpp
   optimize_steps.cpp

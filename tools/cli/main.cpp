@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
     riemesh::cli::registerDomain(app, ctx);
     riemesh::cli::registerSample(app, ctx);
     riemesh::cli::registerTerrain(app, ctx);
+    riemesh::cli::registerAdapt(app, ctx);
     for (CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) s->fallthrough();
 
     try {

@@ -11,6 +11,10 @@
 
 namespace py = pybind11;
 
+namespace riemesh::python {
+void bindMetric(py::module_& m);  // bind_metric.cpp
+}  // namespace riemesh::python
+
 PYBIND11_MODULE(riemesh, m) {
     m.doc() = R"doc(riemesh: geodesic / Riemannian meshing on grid metrics.
 
@@ -22,7 +26,9 @@ length units. Bad input raises ValueError with the library's message.
 
 Main entry points: Metric, distance, FastMarcher, geodesic_path, voronoi,
 farthest_point_sampling, triangulate, read_poly, mesh_domain, optimize_mesh, quality, image_metric,
-approximate_image, read_image, write_image, render_field.)doc";
+approximate_image, read_image, write_image, render_field; metric design on meshes: metric_lp,
+metric_hessian, metric_intersect, metric_gradation, metric_implied, metric_complexity, metric_at,
+read_mesh_metric, write_mesh_metric.)doc";
 
     py::register_exception_translator([](std::exception_ptr p) {
         try {
@@ -37,4 +43,5 @@ approximate_image, read_image, write_image, render_field.)doc";
     riemesh::python::bindRefine(m);
     riemesh::python::bindImaging(m);
     riemesh::python::bindTerrain(m);
+    riemesh::python::bindMetric(m);
 }
