@@ -134,13 +134,15 @@ std::vector<std::vector<int>> vertexNeighbours(const TriMesh& mesh) {
     return nb;
 }
 
-/// The patch of v: its 1-ring, grown to the 2-ring when it has fewer than 6 vertices.
+/// The patch of v: its 1-ring, grown ring by ring (at most 4 rings) while it has fewer than 6 vertices.
 std::vector<int> patchOf(const std::vector<std::vector<int>>& nb, int v) {
     std::vector<int> p = nb[std::size_t(v)];
-    if (p.size() >= 6) return p;
     std::set<int> grown(p.begin(), p.end());
-    for (int w : p) grown.insert(nb[std::size_t(w)].begin(), nb[std::size_t(w)].end());
-    grown.erase(v);
+    for (int ring = 1; ring < 4 && grown.size() < 6; ++ring) {
+        for (int w : std::vector<int>(grown.begin(), grown.end()))
+            grown.insert(nb[std::size_t(w)].begin(), nb[std::size_t(w)].end());
+        grown.erase(v);
+    }
     return {grown.begin(), grown.end()};
 }
 

@@ -67,7 +67,7 @@ struct RecoveredDerivatives {
 
 /// Least-squares quadratic fit on vertex patches: at vertex v, u(x) ~ u_v + g.(x - x_v) +
 /// (x - x_v)^T H (x - x_v) / 2 fitted to the values of its neighbours (the 1-ring, grown to the
-/// 2-ring when it has fewer than 6 vertices). Exact for quadratic fields. `values` has one entry
+/// next rings, up to the 4-ring, while it has fewer than 6 vertices). Exact for quadratic fields. `values` has one entry
 /// per vertex; throws InputError when the sizes differ or a patch is degenerate.
 RecoveredDerivatives recoverDerivatives(const TriMesh& mesh, const std::vector<double>& values);
 /// Central differences on a grid (one-sided next to the border); exact for quadratic fields.
