@@ -1,6 +1,6 @@
 # Numbered samples (C++ programs and Python scripts) for the three uses of riemesh, each run by
 # ctest as a smoke test in a scratch directory, checking that its outputs exist and are non-empty.
-set(RIEMESH_SAMPLES 01_distance_voronoi 02_mesh_poly 03_image)
+set(RIEMESH_SAMPLES 01_distance_voronoi 02_mesh_poly 03_image 04_adapt)
 set(_check ${CMAKE_CURRENT_SOURCE_DIR}/run_sample.cmake)
 # Pictures (and files) each sample must leave in its scratch directory.
 set(_out_01_distance_voronoi_cpp 01_distance_voronoi.png)
@@ -9,6 +9,7 @@ set(_out_02_mesh_poly_cpp "02_mesh_poly.svg;02_mesh_poly.node;02_mesh_poly.ele")
 set(_out_02_mesh_poly_py "02_mesh_poly.svg;02_mesh_poly_aniso.svg")
 set(_out_03_image_cpp "03_image.png;03_image.svg")
 set(_out_03_image_py "03_image.png;03_image.svg")
+set(_out_04_adapt_py "04_adapt_mesh.svg;04_adapt_error.svg")
 foreach(s ${RIEMESH_SAMPLES})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${s}.cpp)
     add_executable(sample_${s} ${s}.cpp)
