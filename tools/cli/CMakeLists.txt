@@ -9,6 +9,7 @@ add_library(riemesh_cli_common STATIC
   metric_spec.cpp
   outputs.cpp
   batch.cpp
+  metric_design.cpp
   optimize_steps.cpp
   quality_json.cpp
 )
@@ -28,6 +29,7 @@ add_executable(riemesh
   cmd_optimize.cpp
   cmd_domain.cpp
   cmd_sample.cpp
+  cmd_adapt.cpp
 )
 # The picture option structs only (picture_options.hpp): the executable never links OpenCV.
 target_include_directories(riemesh PRIVATE ${PROJECT_SOURCE_DIR}/imaging/include)

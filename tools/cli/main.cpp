@@ -5,6 +5,7 @@
 
 #include "command.hpp"
 #include "imaging_plugin.hpp"
+#include "metric_design.hpp"
 #include "suggest.hpp"
 
 #include "riemesh/core/error.hpp"
@@ -63,7 +64,7 @@ std::string explainExtras(const CLI::App& app, int argc, char** argv) {
 /// The commands of the executable itself; any other command (and the full command list) needs
 /// the imaging module.
 bool isCoreCommand(const std::string& name) {
-    static const char* const kCore[] = {"check", "convert", "distance", "domain", "optimize", "quality", "sample"};
+    static const char* const kCore[] = {"adapt", "check", "convert", "distance", "domain", "optimize", "quality", "sample"};
     return std::find(std::begin(kCore), std::end(kCore), name) != std::end(kCore);
 }
 
@@ -99,6 +100,7 @@ int main(int argc, char** argv) {
     riemesh::cli::registerOptimize(app, ctx);
     riemesh::cli::registerDomain(app, ctx);
     riemesh::cli::registerSample(app, ctx);
+    riemesh::cli::registerAdapt(app, ctx);
     if (needsImagingCommands(argc, argv)) {
         try {
             riemesh::cli::imagingPlugin().registerCommands(app, ctx);
