@@ -61,10 +61,11 @@ std::size_t linesWith(const std::string& text, const std::string& needle) {
                                      [&](const std::string& l) { return l.find(needle) != std::string::npos; }));
 }
 
-/// A report without what differs between runs (times, memory, output paths).
+/// A report without what may differ between runs that compute the same mesh: times, memory,
+/// output paths and the threads the run was given (a batch gives each file a share of the cores).
 nlohmann::json stableReport(const std::string& path) {
     nlohmann::json j = nlohmann::json::parse(readBytes(path));
-    for (const char* key : {"timingsSeconds", "seconds", "peakMemoryMB", "outputs"}) j.erase(key);
+    for (const char* key : {"timingsSeconds", "seconds", "peakMemoryMB", "outputs", "threads"}) j.erase(key);
     return j;
 }
 

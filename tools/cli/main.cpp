@@ -64,7 +64,8 @@ std::string explainExtras(const CLI::App& app, int argc, char** argv) {
 /// The commands of the executable itself; any other command (and the full command list) needs
 /// the imaging module.
 bool isCoreCommand(const std::string& name) {
-    static const char* const kCore[] = {"adapt", "check", "convert", "distance", "domain", "optimize", "quality", "sample"};
+    static const char* const kCore[] = {"adapt",  "check",    "convert", "distance",
+                                        "domain", "optimize", "quality", "sample"};
     return std::find(std::begin(kCore), std::end(kCore), name) != std::end(kCore);
 }
 
