@@ -5,6 +5,8 @@
 /// Work that writes disjoint outputs per index, or per-chunk partial results combined in chunk
 /// order afterwards, then gives the same bits whatever the thread count.
 
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
@@ -13,9 +15,13 @@
 
 namespace riemesh::imaging::detail {
 
-/// Threads to use: `requested` when > 0, else the hardware's count (at least 1).
+/// Threads to use: `requested` when > 0, else the cores this process may run on (its CPU
+/// affinity, as taskset, cpusets and Slurm set it; the hardware's count when unknown), at least 1.
 inline int resolveThreads(int requested) {
     if (requested > 0) return requested;
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (::sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
     return std::max(1, int(std::thread::hardware_concurrency()));
 }
 

@@ -306,7 +306,10 @@ std::vector<std::string> outputsOf(const DomainArgs& a) {
 
 /// Several inputs: the batch of run.
 void runDomains(const DomainArgs& a, const Context& ctx) {
-    BatchJob job{"domain", a.inputs, a.outdir};
+    BatchJob job;
+    job.command = "domain";
+    job.inputs = a.inputs;
+    job.outdir = a.outdir;
     job.fileOptions = {{"-o", a.output}, {"--png", a.png}, {"--report", a.report}};
     job.outputs = [&a](const std::string& input) { return outputsOf(forFile(a, input)); };
     job.run = [&a](const std::string& input, const Context& c) { run(forFile(a, input), c); };

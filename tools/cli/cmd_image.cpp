@@ -282,7 +282,10 @@ void runImage(const ImageCmdArgs& a, const Context& ctx) {
 
 /// Several inputs: the batch of runImage.
 void runImages(const ImageCmdArgs& a, const Context& ctx) {
-    BatchJob job{"image", a.inputs, a.outdir};
+    BatchJob job;
+    job.command = "image";
+    job.inputs = a.inputs;
+    job.outdir = a.outdir;
     job.fileOptions = {{"-o", a.svg}, {"--render", a.render}, {"--mesh", a.mesh}, {"--report", a.report}};
     job.outputs = [&a](const std::string& input) { return outputsOf(forFile(a, input)); };
     job.run = [&a](const std::string& input, const Context& c) { runImage(forFile(a, input), c); };

@@ -44,7 +44,8 @@ struct ImageApproximationOptions {
     /// off by default, since it holds one tensor per pixel.
     bool keepMetric = false;
     /// Threads inside the image (per-pixel loops of the metric, the fit's bookkeeping, the
-    /// rendering); 0 = all cores. The result is the same bit for bit whatever the count.
+    /// rendering); 0 = all the cores the process may run on (its CPU affinity). The result is the
+    /// same bit for bit whatever the count.
     int threads = 0;
     /// Called with a stage name as each stage starts ("metric", "sampling", ...), and with
     /// "improve: STEP" as each step of the improvement starts (data_dependent.hpp); may be empty.
