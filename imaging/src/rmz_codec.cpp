@@ -7,6 +7,7 @@
 #include "rmz_format.hpp"
 #include "rmz_greedy.hpp"
 #include "rmz_raster.hpp"
+#include "rmz_relocate.hpp"
 
 #include "riemesh/core/error.hpp"
 #include "riemesh/imaging/image_quality.hpp"
@@ -53,12 +54,13 @@ struct Fit {
     std::vector<Eigen::VectorXd> rhs, optimum;  ///< per channel
 };
 
-std::unique_ptr<Fit> fitVertices(const std::vector<LatticePoint>& order, std::size_t n, int width, int height,
-                                 int spacing, const std::vector<std::vector<float>>& planes) {
+std::unique_ptr<Fit> fitPoints(std::vector<LatticePoint> points, int width, int height, int spacing,
+                               const std::vector<std::vector<float>>& planes) {
     auto fit = std::make_unique<Fit>();
     RmzContent& c = fit->content;
     c.width = width, c.height = height, c.channels = int(planes.size()), c.spacing = spacing;
-    c.points.assign(order.begin(), order.begin() + long(n));
+    c.points = std::move(points);
+    const std::size_t n = c.points.size();
     std::sort(c.points.begin(), c.points.end(),
               [](LatticePoint a, LatticePoint b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
     fit->mesh = detail::triangulateRmz(c);
@@ -92,6 +94,33 @@ std::unique_ptr<Fit> fitVertices(const std::vector<LatticePoint>& order, std::si
     fit->normal.setFromTriplets(trip.begin(), trip.end());
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(fit->normal);
     for (std::size_t k = 0; k < ch; ++k) fit->optimum.push_back(solver.solve(fit->rhs[k]));
+    return fit;
+}
+
+/// The least-squares fit of the first n vertices of the greedy order, then of the same vertices
+/// after local relocation (rmz_relocate.hpp) when that lowers the fitted error.
+std::unique_ptr<Fit> fitVertices(const std::vector<LatticePoint>& order, std::size_t n, int width, int height,
+                                 int spacing, const std::vector<std::vector<float>>& planes,
+                                 const std::vector<double>& weights, int relocationPasses) {
+    std::unique_ptr<Fit> fit =
+        fitPoints(std::vector<LatticePoint>(order.begin(), order.begin() + long(n)), width, height, spacing, planes);
+    // The fitted error is sum f^2 - sum_k w_k optimum_k . rhs_k; the larger the second term, the better.
+    auto gain = [&](const Fit& f) {
+        double g = 0;
+        for (std::size_t k = 0; k < planes.size(); ++k) g += weights[k] * f.optimum[k].dot(f.rhs[k]);
+        return g;
+    };
+    for (int pass = 0; pass < relocationPasses; ++pass) {
+        detail::RelocationProblem pr;
+        pr.width = width, pr.height = height, pr.spacing = spacing, pr.planes = &planes, pr.weights = weights;
+        pr.points = fit->content.points;
+        pr.triangles = fit->mesh.triangles;
+        for (const Eigen::VectorXd& v : fit->optimum) pr.values.emplace_back(v.data(), v.data() + v.size());
+        if (detail::relocateVertices(pr) == 0) break;
+        std::unique_ptr<Fit> again = fitPoints(std::move(pr.points), width, height, spacing, planes);
+        if (gain(*again) <= gain(*fit)) break;
+        fit = std::move(again);
+    }
     return fit;
 }
 
@@ -146,15 +175,15 @@ public:
           spacing_(spacing),
           planes_(codingPlanes(image)),
           reference_(toMat8(image)) {
-        std::vector<double> weights(planes_.size(), o.chromaWeight);
-        weights[0] = 1.0;
+        weights_.assign(planes_.size(), o.chromaWeight);
+        weights_[0] = 1.0;
         std::vector<std::vector<float>> selection = planes_;
         if (o.selectionBlurPx > 0 && spacing > 1)
             for (auto& plane : selection) {
                 cv::Mat m(height_, width_, CV_32F, plane.data());
                 cv::GaussianBlur(m, m, cv::Size(0, 0), o.selectionBlurPx);
             }
-        greedy_ = std::make_unique<detail::GreedyLattice>(selection, weights, width_, height_, spacing);
+        greedy_ = std::make_unique<detail::GreedyLattice>(selection, weights_, width_, height_, spacing);
     }
 
     /// Lattice nodes (the most vertices a file can have).
@@ -174,7 +203,10 @@ public:
         auto it = fits_.find(n);
         if (it == fits_.end()) {
             if (fits_.size() > 8) fits_.erase(fits_.begin());
-            it = fits_.emplace(n, fitVertices(greedy_->order(), n, width_, height_, spacing_, planes_)).first;
+            it = fits_
+                     .emplace(n, fitVertices(greedy_->order(), n, width_, height_, spacing_, planes_, weights_,
+                                             relocationPasses_))
+                     .first;
         }
         Fit& fit = *it->second;
         quantise(fit, stepsFor(step));
@@ -243,13 +275,23 @@ public:
 
     int trials() const { return trials_; }
 
+    /// Whether the fits relocate the vertices (options.relocationPasses); off at first, since
+    /// relocation costs several times a fit and the search evaluates many.
+    void setRelocation(bool on) {
+        const int passes = on ? o_.relocationPasses : 0;
+        if (passes != relocationPasses_) fits_.clear();
+        relocationPasses_ = passes;
+    }
+
 private:
     RmzEncodeOptions o_;
     int width_, height_, spacing_;
     std::vector<std::vector<float>> planes_;
+    std::vector<double> weights_;  ///< per plane, in the squared error
     cv::Mat reference_;
     std::unique_ptr<detail::GreedyLattice> greedy_;
     std::map<std::size_t, std::unique_ptr<Fit>> fits_;
+    int relocationPasses_ = 0;
     int trials_ = 0;
 };
 
@@ -283,6 +325,16 @@ Trial searchBudget(Search& search, std::size_t budget) {
     if (best.bytes.empty())
         throw core::InputError("rmz encoder: a budget of " + std::to_string(budget) +
                                " bytes is below the smallest file for this image");
+    // Relocation at the two best steps of the search.
+    std::vector<std::pair<double, int>> ranked;
+    for (const auto& [step, score] : scores) ranked.emplace_back(-score, step);
+    std::sort(ranked.begin(), ranked.end());
+    search.setRelocation(true);
+    const std::size_t vertices = best.vertices;
+    for (std::size_t k = 0; k < std::min<std::size_t>(2, ranked.size()) && ranked[k].first < 0; ++k) {
+        Trial moved = search.largestFitting(ranked[k].second, budget, vertices);
+        if (moved.bytes.size() <= budget && moved.psnr > best.psnr) best = std::move(moved);
+    }
     best.trials = search.trials();
     return best;
 }
@@ -292,14 +344,22 @@ Trial searchBudget(Search& search, std::size_t budget) {
 Trial searchPsnr(Search& search, double target, bool& reached) {
     Trial best;
     reached = false;
-    for (int s : {4, 6, 8, 12, 17}) {
-        bool ok = false;
-        Trial t = search.smallestReaching(s, target, ok);
+    auto consider = [&](Trial t, bool ok) {
         if (ok && (!reached || t.bytes.size() < best.bytes.size()))
             best = std::move(t), reached = true;
         else if (!ok && !reached && (best.bytes.empty() || t.psnr > best.psnr))
             best = std::move(t);
+    };
+    for (int s : {4, 6, 8, 12, 17}) {
+        bool ok = false;
+        Trial t = search.smallestReaching(s, target, ok);
+        consider(std::move(t), ok);
     }
+    search.setRelocation(true);
+    bool ok = false;
+    Trial t = search.smallestReaching(best.steps[0], target, ok);
+    consider(std::move(t), ok);
+    search.setRelocation(false);
     best.trials = search.trials();
     return best;
 }
@@ -326,6 +386,7 @@ RmzEncodeResult encodeRmz(const ImageValues& image, const RmzEncodeOptions& o) {
     if (o.vertices > 0 && o.valueStep > 0) {
         if (spacing == 0) spacing = spacingFor(pixels, o.vertices);
         Search search(image, o, spacing);
+        search.setRelocation(true);
         best = search.evaluate(o.vertices, o.valueStep);
         best.trials = search.trials();
     } else if (o.maxBytes > 0) {

@@ -1,5 +1,5 @@
 /// \file rmz_format.cpp
-/// The .rmz container and payload (docs/rmz-format.md): header, lattice occupancy by quadtree
+/// The .rmz container and payload (docs/rmz-format.md): header, lattice occupancy in raster order with causal contexts
 /// bits, predicted quantised values, CRC-32; the decoder's triangulation and rendering.
 
 #include "rmz_format.hpp"
@@ -35,22 +35,9 @@ void putVarint(std::vector<std::uint8_t>& out, std::uint64_t v) {
     out.push_back(std::uint8_t(v));
 }
 
-std::uint64_t morton(LatticePoint p) {
-    std::uint64_t m = 0;
-    for (int b = 0; b < 16; ++b)
-        m |= (std::uint64_t((p.x >> b) & 1) << (2 * b)) | (std::uint64_t((p.y >> b) & 1) << (2 * b + 1));
-    return m;
-}
-
-int levelsFor(int width, int height) {
-    int levels = 0;
-    while ((1 << levels) < std::max(width, height)) ++levels;
-    return levels;
-}
-
 /// Adaptive models of the payload.
 struct Models {
-    std::array<std::array<BitModel, 4>, 17> occupancy;  ///< [log2 child size][occupied earlier siblings, capped at 3]
+    std::array<BitModel, 16> occupancy;  ///< [occupancyContext]
     struct Channel {
         std::array<BitModel, kContexts> zero, sign;
         std::array<GammaModel, kContexts> magnitude;
@@ -58,61 +45,55 @@ struct Models {
     std::array<Channel, 2> channel;  ///< grey/luma, chroma
 };
 
-struct Node {
-    int x0, y0, level;  ///< top-left corner, log2 of the side
-};
-
-void encodeOccupancy(RangeEncoder& rc, Models& m, const std::vector<std::uint64_t>& codes, std::size_t lo,
-                     std::size_t hi, Node n, int width, int height) {
-    if (n.level == 0) return;
-    const int h = 1 << (n.level - 1);
-    std::array<std::size_t, 5> cut{};
-    std::array<bool, 4> inside{};
-    int last = -1;
-    for (int c = 0; c < 4; ++c) {
-        const LatticePoint corner{n.x0 + (c & 1) * h, n.y0 + (c >> 1) * h};
-        inside[std::size_t(c)] = corner.x < width && corner.y < height;
-        if (inside[std::size_t(c)]) last = c;
-        cut[std::size_t(c)] = std::size_t(
-            std::lower_bound(codes.begin() + long(lo), codes.begin() + long(hi), morton(corner)) - codes.begin());
+/// Occupancy context of lattice node (x, y) from the causal window (rows y-3 .. y-1 at columns
+/// x-3 .. x+3, and row y at columns x-3 .. x-1): min(occupied nodes, 3) * 4 + (Chebyshev distance
+/// of the nearest occupied one, 4 when there is none) - 1.
+int occupancyContext(const std::vector<char>& grid, int width, int x, int y) {
+    int count = 0, nearest = 4;
+    for (int dy = -3; dy <= 0; ++dy) {
+        if (y + dy < 0) continue;
+        const char* row = &grid[std::size_t(y + dy) * std::size_t(width)];
+        for (int dx = -3; dx <= (dy < 0 ? 3 : -1); ++dx) {
+            if (x + dx < 0 || x + dx >= width || !row[x + dx]) continue;
+            ++count;
+            nearest = std::min(nearest, std::max(dx < 0 ? -dx : dx, -dy));
+        }
     }
-    cut[4] = hi;
-    int occupied = 0;
-    for (int c = 0; c < 4; ++c) {
-        if (!inside[std::size_t(c)]) continue;
-        const bool full = cut[std::size_t(c + 1)] > cut[std::size_t(c)];
-        if (!(c == last && occupied == 0))
-            rc.encode(m.occupancy[std::size_t(n.level - 1)][std::size_t(std::min(occupied, 3))], full);
-        if (!full) continue;
-        ++occupied;
-        encodeOccupancy(rc, m, codes, cut[std::size_t(c)], cut[std::size_t(c + 1)],
-                        {n.x0 + (c & 1) * h, n.y0 + (c >> 1) * h, n.level - 1}, width, height);
-    }
+    return std::min(count, 3) * 4 + nearest - 1;
 }
 
-/// Returns false when more than `limit` points would be produced.
-bool decodeOccupancy(RangeDecoder& rc, Models& m, Node n, int width, int height, std::size_t limit,
+bool isCorner(int x, int y, int width, int height) { return (x == 0 || x == width - 1) && (y == 0 || y == height - 1); }
+
+/// Codes the occupancy of the width x height lattice nodes in raster order (the corners are not
+/// coded; the scan stops after the last vertex). `grid` holds the occupancy.
+void encodeOccupancy(RangeEncoder& rc, Models& m, const std::vector<char>& grid, int width, int height,
+                     std::size_t vertices) {
+    std::size_t left = vertices - 4;
+    for (int y = 0; y < height && left > 0; ++y)
+        for (int x = 0; x < width && left > 0; ++x) {
+            if (isCorner(x, y, width, height)) continue;
+            const bool full = grid[std::size_t(y) * std::size_t(width) + std::size_t(x)] != 0;
+            rc.encode(m.occupancy[std::size_t(occupancyContext(grid, width, x, y))], full);
+            left -= std::size_t(full);
+        }
+}
+
+/// Decodes what encodeOccupancy coded: the occupied nodes, raster order; false when the payload
+/// ends the scan before `vertices` nodes are occupied.
+bool decodeOccupancy(RangeDecoder& rc, Models& m, int width, int height, std::size_t vertices,
                      std::vector<LatticePoint>& out) {
-    if (n.level == 0) {
-        if (out.size() >= limit) return false;
-        out.push_back({n.x0, n.y0});
-        return true;
-    }
-    const int h = 1 << (n.level - 1);
-    int last = -1;
-    for (int c = 0; c < 4; ++c)
-        if (n.x0 + (c & 1) * h < width && n.y0 + (c >> 1) * h < height) last = c;
-    int occupied = 0;
-    for (int c = 0; c <= last; ++c) {
-        const Node child{n.x0 + (c & 1) * h, n.y0 + (c >> 1) * h, n.level - 1};
-        if (child.x0 >= width || child.y0 >= height) continue;
-        const bool full = (c == last && occupied == 0) ||
-                          rc.decode(m.occupancy[std::size_t(n.level - 1)][std::size_t(std::min(occupied, 3))]) == 1;
-        if (!full) continue;
-        ++occupied;
-        if (!decodeOccupancy(rc, m, child, width, height, limit, out)) return false;
-    }
-    return true;
+    std::vector<char> grid(std::size_t(width) * std::size_t(height), 0);
+    std::size_t left = vertices - 4;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            char& node = grid[std::size_t(y) * std::size_t(width) + std::size_t(x)];
+            if (isCorner(x, y, width, height))
+                node = 1;
+            else if (left > 0 && rc.decode(m.occupancy[std::size_t(occupancyContext(grid, width, x, y))]) == 1)
+                node = 1, --left;
+            if (node) out.push_back({x, y});
+        }
+    return left == 0;
 }
 
 int bitLength(std::int64_t v) {
@@ -193,17 +174,18 @@ std::vector<std::uint8_t> writeRmz(const RmzContent& c, const RmzMesh& mesh) {
 
     RangeEncoder rc;
     auto models = std::make_unique<Models>();
-    std::vector<std::uint64_t> codes;
-    codes.reserve(c.points.size());
     const int g = c.spacing, cw = latticeNodes(c.width, g), chh = latticeNodes(c.height, g);
+    std::vector<char> grid(std::size_t(cw) * std::size_t(chh), 0);
     for (const LatticePoint& p : c.points) {
         const LatticePoint q{p.x == c.width - 1 ? cw - 1 : p.x / g, p.y == c.height - 1 ? chh - 1 : p.y / g};
         if (latticeCoordinate(q.x, c.width, g) != p.x || latticeCoordinate(q.y, c.height, g) != p.y)
             throw std::invalid_argument("rmz: vertex off the lattice of the spacing");
-        codes.push_back(morton(q));
+        grid[std::size_t(q.y) * std::size_t(cw) + std::size_t(q.x)] = 1;
     }
-    std::sort(codes.begin(), codes.end());
-    encodeOccupancy(rc, *models, codes, 0, codes.size(), {0, 0, levelsFor(cw, chh)}, cw, chh);
+    if (c.points.size() < 4 || !grid[0] || !grid[std::size_t(cw) - 1] || !grid[grid.size() - std::size_t(cw)] ||
+        !grid.back())
+        throw std::invalid_argument("rmz: a corner of the image is not a vertex");
+    encodeOccupancy(rc, *models, grid, cw, chh, c.points.size());
     for (std::size_t i = 0; i < c.points.size(); ++i)
         for (int k = 0; k < c.channels; ++k) {
             const auto [pred, ctx] = predict(c, mesh, i, k);
@@ -276,8 +258,7 @@ RmzContent readRmz(const std::uint8_t* data, std::size_t size, const std::string
     RangeDecoder rc(data + pos, end - pos);
     auto models = std::make_unique<Models>();
     c.points.reserve(std::size_t(n));
-    if (!decodeOccupancy(rc, *models, {0, 0, levelsFor(cw, chh)}, cw, chh, std::size_t(n), c.points) ||
-        c.points.size() != n)
+    if (!decodeOccupancy(rc, *models, cw, chh, std::size_t(n), c.points))
         failRmz(what,
                 "corrupt payload: the lattice occupancy does not hold the declared " + std::to_string(n) + " vertices");
     for (LatticePoint& p : c.points)

@@ -8,9 +8,11 @@
 /// with integer arithmetic, so every machine decodes the same pixels. The encoder chooses the
 /// vertices by greedy insertion on a lightly blurred copy (the triangle of largest squared error gets a vertex at its worst
 /// pixel, the triangulation kept Delaunay), takes the first N of them, fits the values by least
-/// squares over all pixels on the triangulation the decoder will build, quantises them (then
-/// corrects each quantised value given its neighbours), and codes positions (quadtree occupancy
-/// bits) and values (predicted from decoded neighbours) with an adaptive binary range coder.
+/// squares over all pixels on the triangulation the decoder will build (after moving vertices to
+/// neighbouring lattice nodes where that lowers the error and keeps the triangulation), quantises
+/// them (then corrects each quantised value given its neighbours), and codes positions (lattice
+/// occupancy bits in raster order, with contexts from the decoded neighbourhood) and values
+/// (predicted from decoded neighbours) with an adaptive binary range coder.
 /// Rate control searches the vertex count N and the value step for the budget or the PSNR.
 /// Colour images are coded as full-range YCbCr on one mesh, chroma with a coarser step.
 
@@ -45,6 +47,9 @@ struct RmzEncodeOptions {
     double selectionBlurPx = 0.6;
     /// Weight of the chroma errors against the luma error when the vertices are chosen, unitless.
     double chromaWeight = 0.5;
+    /// Passes of local vertex relocation after the greedy choice (each interior vertex may move to
+    /// a neighbouring lattice node when that lowers the squared error of its star); 0 = none.
+    int relocationPasses = 2;
 };
 
 struct RmzEncodeResult {
