@@ -1,27 +1,17 @@
 #include "riemesh/core/error.hpp"
 #include "riemesh/core/mesh_metric.hpp"
 
+#include "square_mesh.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 using namespace riemesh::core;
 
-namespace {
+using riemesh::test::squareMesh;
 
-/// An n x n grid of squares on [0,1]^2, each split into two ccw triangles.
-TriMesh squareMesh(int n) {
-    TriMesh m;
-    for (int i = 0; i <= n; ++i)
-        for (int j = 0; j <= n; ++j) m.vertices.emplace_back(double(j) / n, double(i) / n);
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) {
-            const int a = i * (n + 1) + j;
-            m.triangles.push_back({a, a + 1, a + n + 2});
-            m.triangles.push_back({a, a + n + 2, a + n + 1});
-        }
-    return m;
-}
+namespace {
 
 void expectNear(const Tensor2& a, const Tensor2& b, double tol) {
     EXPECT_NEAR(a.m11, b.m11, tol);

@@ -1,6 +1,8 @@
 #include "riemesh/core/error.hpp"
 #include "riemesh/core/metric_ops.hpp"
 
+#include "square_mesh.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,26 +10,9 @@
 
 using namespace riemesh::core;
 
-namespace {
+using riemesh::test::squareMesh;
 
-/// An n x n grid of squares on [0,1]^2 with jittered interior vertices, two ccw triangles each.
-TriMesh squareMesh(int n, double jitter = 0, unsigned seed = 1) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<double> u(-jitter, jitter);
-    TriMesh m;
-    for (int i = 0; i <= n; ++i)
-        for (int j = 0; j <= n; ++j) {
-            const bool inside = i > 0 && j > 0 && i < n && j < n;
-            m.vertices.emplace_back((j + (inside ? u(rng) : 0)) / n, (i + (inside ? u(rng) : 0)) / n);
-        }
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) {
-            const int a = i * (n + 1) + j;
-            m.triangles.push_back({a, a + 1, a + n + 2});
-            m.triangles.push_back({a, a + n + 2, a + n + 1});
-        }
-    return m;
-}
+namespace {
 
 Tensor2 randomTensor(std::mt19937& rng) {
     std::uniform_real_distribution<double> logL(-4, 4), angle(-M_PI, M_PI);

@@ -1,4 +1,5 @@
 // `riemesh metric MESH ...`: metric design on a mesh.
+#include "../core/square_mesh.hpp"
 #include "run_cli.hpp"
 
 #include "riemesh/core/mesh_io.hpp"
@@ -19,16 +20,7 @@ namespace {
 
 /// A 9 x 9 vertex grid on the unit square with the field u = x^2 + 10 y^2 as attribute 0.
 std::string writeFieldMesh(const std::string& dir) {
-    core::TriMesh m;
-    const int n = 8;
-    for (int i = 0; i <= n; ++i)
-        for (int j = 0; j <= n; ++j) m.vertices.emplace_back(double(j) / n, double(i) / n);
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j) {
-            const int a = i * (n + 1) + j;
-            m.triangles.push_back({a, a + 1, a + n + 2});
-            m.triangles.push_back({a, a + n + 2, a + n + 1});
-        }
+    core::TriMesh m = riemesh::test::squareMesh(8);
     m.attributeCount = 1;
     for (const auto& p : m.vertices) m.attributes.push_back(p.x() * p.x() + 10 * p.y() * p.y());
     core::writeMesh(dir + "/sq.node", m);
