@@ -243,13 +243,7 @@ private:
         core::Point2 from{0, 0};         ///< the vertex's position before the trial
     } trial_;                            ///< the last starErrorAt trial, so that committing it costs no second pass
     PixelList scratchT_, scratchU_;      ///< pixel lists of a flip being committed
-    bool trialFromMoments_ = false;      ///< the last trial used movedStarSums (commit from moved_)
-    /// A pixel of the last moment-based trial that changes triangle: where it sits in its list,
-    /// and its old and new star indices.
-    struct MovedPixel {
-        const std::uint32_t* at;
-        std::uint32_t from, to;
-    };
+    bool trialFromMoments_ = false;      ///< the last trial used movedStarSums (commit from the marks)
     /// Pixel sums of a star triangle in the basis (1, x - o.x, y - o.y) about an origin o:
     /// m = sum phi phi^T, r[k] = sum I_k phi, ii = sum over channels of I_k^2.
     struct RawMoments {
@@ -260,8 +254,18 @@ private:
     RawMoments trialRaw_[64];  ///< of the last moment-based trial's new triangles, about trial_.from
     /// Sets triangle t's moments (current corners) from raw ones about `origin`.
     void momentsFromRaw(int t, const RawMoments& raw, core::Point2 origin);
-    std::vector<MovedPixel> moved_;  ///< in star order, each triangle's in list order
-    PixelList movedPix_;             ///< their values, copied before the lists change
+    /// Calls fn(pixel, x, y) for every pixel centre within `margin` (pixels, each axis) of the
+    /// triangle (a, b, c), clipped to the image.
+    template <class F>
+    void forEachPixelNear(const core::Point2& a, const core::Point2& b, const core::Point2& c, double margin,
+                          F&& fn) const;
+    /// Starts a relocation trial's pixel marks: afterwards mark_[p] < stamp_ for every pixel.
+    void nextStamp();
+    std::vector<std::int32_t> ownerOf_;  ///< per pixel (row-major): the triangle whose list holds it, -1 = none
+    /// Per pixel, the last trial that looked at it: stamp_ (stays) or stamp_ + 1 + its new star index (moves).
+    std::vector<std::uint32_t> mark_;
+    std::uint32_t stamp_ = 0;
+    std::uint64_t trialLeavers_ = 0;  ///< bit i: star triangle i loses pixels in the last moment-based trial
 };
 
 }  // namespace riemesh::imaging::detail

@@ -79,9 +79,49 @@ TEST(DataDependent, NoRoundsKeepsTheMesh) {
     EXPECT_LT(r.fit.mse, 1e-8);
 }
 
+namespace {
+/// The result's map holds every pixel in exactly one triangle, a counter-clockwise one that
+/// contains it, and its error is the direct sum over the pixels (all channels).
+void expectPixelsInsideAndErrorExact(const imaging::DataDependentResult& b, const imaging::ImageValues& img) {
+    const int w = img.width, h = img.height, ch = img.channels;
+    ASSERT_EQ(b.map.triangle.size(), std::size_t(w * h));
+    double sse = 0;
+    std::size_t covered = 0;
+    auto orient = [](const core::Point2& a, const core::Point2& u, const core::Point2& v) {
+        return (u.x() - a.x()) * (v.y() - a.y()) - (u.y() - a.y()) * (v.x() - a.x());
+    };
+    for (int r = 0; r < h; ++r)
+        for (int c = 0; c < w; ++c) {
+            const int t = b.map.triangle[std::size_t(r * w + c)];
+            ASSERT_GE(t, 0) << "pixel " << c << ", " << r << " lost";
+            const auto& tr = b.mesh.triangles[std::size_t(t)];
+            const core::Point2 &p0 = b.mesh.vertices[tr[0]], &p1 = b.mesh.vertices[tr[1]], &p2 = b.mesh.vertices[tr[2]];
+            const core::Point2 q(c, r);
+            const double d = orient(p0, p1, p2);
+            ASSERT_GT(d, 0) << "triangle " << t << " not counter-clockwise";
+            const double w1 = orient(p0, q, p2) / d, w2 = orient(p0, p1, q) / d, w0 = 1 - w1 - w2;
+            EXPECT_GE(std::min({w0, w1, w2}), -1e-9) << "pixel " << c << ", " << r << " outside its triangle";
+            for (int k = 0; k < ch; ++k) {
+                const double f = w0 * b.fit.values[std::size_t(tr[0] * ch + k)] +
+                                 w1 * b.fit.values[std::size_t(tr[1] * ch + k)] +
+                                 w2 * b.fit.values[std::size_t(tr[2] * ch + k)];
+                sse += (f - img.at(r, c, k)) * (f - img.at(r, c, k));
+            }
+            ++covered;
+        }
+    std::size_t listed = 0;  // each pixel in exactly one triangle's list
+    for (std::size_t t = 0; t + 1 < b.map.start.size(); ++t) listed += b.map.pixelsOf(t);
+    EXPECT_EQ(listed, covered);
+    EXPECT_EQ(b.fit.pixels, covered);
+    const double mse = sse / double(covered * std::size_t(ch));
+    EXPECT_NEAR(b.fit.mse, mse, 1e-9 * (1 + mse));
+}
+}  // namespace
+
 TEST(DataDependent, RelocatedPixelListsAndErrorsMatchTheMovedMesh) {
-    // moves update pixel lists and moments without a pass over the pixels: the result's map must
-    // hold every pixel in a triangle that contains it, and its error must be the direct sum
+    // moves update pixel lists and moments from the pixels in the triangles the moving edges
+    // sweep, without a pass over the star: every pixel must still sit in a triangle that contains
+    // it, and the error must be the direct sum
     const auto img = greyImage(48, 40, [](int c, int r) {
         return 10 + 2 * r + 40 * std::sin(0.3 * c) * std::cos(0.2 * r) + ((c > r + 5) ? 70 : 0);
     });
@@ -91,27 +131,29 @@ TEST(DataDependent, RelocatedPixelListsAndErrorsMatchTheMovedMesh) {
     o.relocationStepPx = 1.5;
     const auto b = imaging::improveForImage(imaging::rectangleGridMesh(48, 40, 6, 5), img, o);
     ASSERT_GT(b.moves, 10u);
-    double sse = 0;
-    std::size_t covered = 0;
-    for (int r = 0; r < 40; ++r)
-        for (int c = 0; c < 48; ++c) {
-            const int t = b.map.triangle[std::size_t(r * 48 + c)];
-            ASSERT_GE(t, 0) << "pixel " << c << ", " << r << " lost";
-            const auto& tr = b.mesh.triangles[std::size_t(t)];
-            const core::Point2 &p0 = b.mesh.vertices[tr[0]], &p1 = b.mesh.vertices[tr[1]], &p2 = b.mesh.vertices[tr[2]];
-            auto orient = [](const core::Point2& a, const core::Point2& u, const core::Point2& w) {
-                return (u.x() - a.x()) * (w.y() - a.y()) - (u.y() - a.y()) * (w.x() - a.x());
-            };
-            const core::Point2 q(c, r);
-            const double d = orient(p0, p1, p2);
-            const double w1 = orient(p0, q, p2) / d, w2 = orient(p0, p1, q) / d, w0 = 1 - w1 - w2;
-            EXPECT_GE(std::min({w0, w1, w2}), -1e-9) << "pixel " << c << ", " << r << " outside its triangle";
-            const double f = w0 * b.fit.values[tr[0]] + w1 * b.fit.values[tr[1]] + w2 * b.fit.values[tr[2]];
-            sse += (f - img.at(r, c, 0)) * (f - img.at(r, c, 0));
-            ++covered;
-        }
-    EXPECT_EQ(b.fit.pixels, covered);
-    EXPECT_NEAR(b.fit.mse, sse / double(covered), 1e-9 * (1 + sse / double(covered)));
+    expectPixelsInsideAndErrorExact(b, img);
+}
+
+TEST(DataDependent, LongColourMovesKeepEveryPixelInItsTriangle) {
+    // steps of up to 4 pixels on a colour image with insertion: the swept triangles are long
+    // and pass over many pixels, some exactly on the edges of the integer-placed vertices
+    imaging::ImageValues img;
+    img.width = 57, img.height = 43, img.channels = 3;
+    img.data.resize(std::size_t(57 * 43 * 3));
+    for (int r = 0; r < 43; ++r)
+        for (int c = 0; c < 57; ++c)
+            for (int k = 0; k < 3; ++k)
+                img.at(r, c, k) = float(30 + 60 * k + 50 * std::sin(0.21 * c + k) * std::cos(0.17 * r) +
+                                        ((c - 2 * k > 0.8 * r + 9) ? 80 : 0));
+    imaging::DataDependentOptions o;
+    o.flipRounds = 3;
+    o.insertVertices = 25;
+    o.relocationPasses = 6;
+    o.relocationStepPx = 4;
+    const auto b = imaging::improveForImage(imaging::rectangleGridMesh(57, 43, 5, 4), img, o);
+    ASSERT_GT(b.moves, 20u);
+    EXPECT_TRUE(core::checkMesh(b.mesh).ok()) << core::checkMesh(b.mesh).summary();
+    expectPixelsInsideAndErrorExact(b, img);
 }
 
 TEST(DataDependent, RelocationLowersTheErrorAndKeepsTheRectangle) {
