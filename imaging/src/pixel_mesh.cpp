@@ -195,6 +195,7 @@ double PixelMesh::tryFlip(int t, int k, double minGain, double minDoubleArea) {
         tri_[t] = oldT, tri_[u] = oldU;
         return 0;
     }
+    ++edits_;
     nbr_[t] = {nad, u, nca};
     nbr_[u] = {ndb, t, nbc};
     replaceNeighbour(nad, a, d, t);
@@ -290,6 +291,7 @@ long PixelMesh::worstInteriorPixel(int t, double minDoubleArea) const {
 }
 
 int PixelMesh::splitAtPixel(int t, long pixel) {
+    ++edits_;
     const int v = int(pos_.size());
     pos_.push_back(pixelPoint(pixel, image_.width));
     const std::size_t ch = std::size_t(image_.channels);

@@ -252,6 +252,11 @@ private:
         double ii;
     };
     RawMoments trialRaw_[64];  ///< of the last moment-based trial's new triangles, about trial_.from
+    /// The star triangles' moments before a move, about v's position p (star s[0 .. n)).
+    void rawMomentsAbout(int v, core::Point2 p, int n, const std::uint32_t* s, RawMoments* raw) const;
+    RawMoments rawBase_[64];  ///< rawMomentsAbout of vertex rawBaseV_ while edits_ == rawBaseEdits_
+    int rawBaseV_ = -1;
+    std::uint64_t edits_ = 0, rawBaseEdits_ = 0;  ///< edits_ counts the changes of pixel lists and stars
     /// Sets triangle t's moments (current corners) from raw ones about `origin`.
     void momentsFromRaw(int t, const RawMoments& raw, core::Point2 origin);
     /// Calls fn(pixel, x, y) for every pixel centre within `margin` (pixels, each axis) of the

@@ -71,6 +71,7 @@ void PixelMesh::forEachPixelNear(const core::Point2& a, const core::Point2& b, c
 }
 
 void PixelMesh::buildStars() {
+    ++edits_;
     trial_.v = -1;
     starStart_.assign(pos_.size() + 1, 0);
     for (const auto& tr : tri_)
@@ -176,14 +177,8 @@ double PixelMesh::starErrorAt(int v, core::Point2 q, double minDoubleArea, bool 
     return commit ? commitTrial(v, q, interpolate) : err;
 }
 
-bool PixelMesh::movedStarSums(int v, core::Point2 p, int n, const std::uint32_t* s, const StarAffine* af, double& see,
-                              double& sww, double* swe) {
-    for (int i = 0; i < n; ++i)
-        if (!mom_[s[i]].valid) return false;
+void PixelMesh::rawMomentsAbout(int v, core::Point2 p, int n, const std::uint32_t* s, RawMoments* raw) const {
     const std::size_t ch = std::size_t(image_.channels);
-    // moments of each star triangle's current pixels in the basis (1, x - p.x, y - p.y): the
-    // barycentric ones mapped by the corners (phi = sum_j w_j phi(corner j))
-    RawMoments* raw = trialRaw_;
     for (int i = 0; i < n; ++i) {
         const Moments& mo = mom_[s[i]];
         const auto& tr = tri_[s[i]];
@@ -202,6 +197,24 @@ bool PixelMesh::movedStarSums(int v, core::Point2 p, int n, const std::uint32_t*
                 R.r[k][a] = A[a][0] * mo.r[0][k] + A[a][1] * mo.r[1][k] + A[a][2] * mo.r[2][k];
         }
         R.ii = mo.ii;
+    }
+}
+
+bool PixelMesh::movedStarSums(int v, core::Point2 p, int n, const std::uint32_t* s, const StarAffine* af, double& see,
+                              double& sww, double* swe) {
+    for (int i = 0; i < n; ++i)
+        if (!mom_[s[i]].valid) return false;
+    const std::size_t ch = std::size_t(image_.channels);
+    // moments of each star triangle's current pixels in the basis (1, x - p.x, y - p.y): the
+    // barycentric ones mapped by the corners (phi = sum_j w_j phi(corner j))
+    // (the same for every trial of one relocateVertex call: kept until the next edit)
+    RawMoments* raw = trialRaw_;
+    if (rawBaseV_ == v && rawBaseEdits_ == edits_) {
+        std::copy_n(rawBase_, n, raw);
+    } else {
+        rawMomentsAbout(v, p, n, s, rawBase_);
+        std::copy_n(rawBase_, n, raw);
+        rawBaseV_ = v, rawBaseEdits_ = edits_;
     }
     // the pixels that change triangle move their sums (and are kept for a commit): they lie in
     // the triangles swept by v's edges, (p, q, u) for the link vertices u
@@ -275,6 +288,7 @@ bool PixelMesh::movedStarSums(int v, core::Point2 p, int n, const std::uint32_t*
 }
 
 double PixelMesh::commitTrial(int v, core::Point2 q, bool interpolate) {
+    ++edits_;
     const std::uint32_t* s = star_.data() + starStart_[std::size_t(v)];
     const int n = int(starStart_[std::size_t(v) + 1] - starStart_[std::size_t(v)]);
     const std::size_t ch = std::size_t(image_.channels);
