@@ -17,7 +17,8 @@
 ///    with the interpolating fit resampled from the image at the new position; a
 ///    step of at most `relocationStepPx`, halved twice if it does not gain), corners fixed, side
 ///    vertices sliding along their side, no star triangle below `minDoubleAreaPx2`; then the
-///    edges are swept for gaining flips and the values refitted.
+///    edges of the triangles with a moved corner are swept for gaining flips and the values
+///    refitted. A vertex is tried again in the next pass only when it or a neighbour moved.
 /// Boundary edges are never flipped and boundary vertices never leave their side, so a mesh that
 /// covers the pixel rectangle keeps covering it.
 
