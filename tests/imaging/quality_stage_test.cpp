@@ -88,7 +88,7 @@ TEST(QualityStage, BestKeepsTheBudgetAndCoversEveryPixel) {
     const core::MeshCheck check = core::checkMesh(r.mesh);
     EXPECT_TRUE(check.ok()) << check.summary();
     EXPECT_EQ(imaging::rasterizeMesh(r.mesh, img.width, img.height).uncovered, 0u);
-    for (const core::Point2 corner :
+    for (const core::Point2& corner :
          {core::Point2(0, 0), core::Point2(63, 0), core::Point2(0, 47), core::Point2(63, 47)})
         EXPECT_NE(std::find(r.mesh.vertices.begin(), r.mesh.vertices.end(), corner), r.mesh.vertices.end());
     EXPECT_GE(r.exchangeCycles, 1);  // this scene has error to exchange
