@@ -13,7 +13,7 @@
 namespace riemesh::refine {
 
 using detail::positiveTriangle;
-using detail::triangleMetric;
+using detail::triangleTensor;
 
 namespace {
 
@@ -31,8 +31,7 @@ std::array<double, 3> cornerAngles(const Point2& a, const Point2& b, const Point
 
 std::array<double, 3> triangleAngles(const HalfEdgeMesh& m, const core::MetricField* metric, int t) {
     const auto& x = m.triangle(t);
-    const Point2 &a = m.position(x[0]), &b = m.position(x[1]), &c = m.position(x[2]);
-    return cornerAngles(a, b, c, triangleMetric(metric, a, b, c));
+    return cornerAngles(m.position(x[0]), m.position(x[1]), m.position(x[2]), triangleTensor(m, metric, t));
 }
 
 /// Smallest and largest angle of the triangles around v (except those containing `skip`)
@@ -41,12 +40,15 @@ std::pair<double, double> starAngleRange(const HalfEdgeMesh& m, const core::Metr
                                          const Point2& q) {
     double lo = 180, hi = 0;
     bool ok = true;
+    const core::Tensor2 mq = detail::metricAt(metric, q);
     m.forEachOutgoing(v, [&](int h) {
         const int b = m.target(h), c = m.target(HalfEdgeMesh::next(h));
         if (b == skip || c == skip) return;
         const Point2 &pb = m.position(b), &pc = m.position(c);
         if (!positiveTriangle(q, pb, pc)) ok = false;
-        const auto ang = cornerAngles(q, pb, pc, triangleMetric(metric, q, pb, pc));
+        const core::Tensor2 mt =
+            detail::meanTensor(mq, detail::vertexTensor(m, metric, b), detail::vertexTensor(m, metric, c));
+        const auto ang = cornerAngles(q, pb, pc, mt);
         lo = std::min({lo, ang[0], ang[1], ang[2]});
         hi = std::max({hi, ang[0], ang[1], ang[2]});
     });
@@ -54,10 +56,14 @@ std::pair<double, double> starAngleRange(const HalfEdgeMesh& m, const core::Metr
 }
 
 /// Removes the large angle of triangle t (corner k): flip the opposite edge when that lowers the
-/// pair's largest angle, else split it at the metric foot of the altitude. Returns 1 for a flip, 2 for a split.
-int fixLargeAngle(HalfEdgeMesh& m, const core::MetricField* metric, int t, int k) {
+/// pair's largest angle, else split it at the metric foot of the altitude. Returns 1 for a flip, 2 for a split;
+/// the corners of the changed triangles are appended to `touched`.
+int fixLargeAngle(HalfEdgeMesh& m, const core::MetricField* metric, int t, int k, std::vector<int>& touched) {
     const int h = 3 * t + (k + 1) % 3;  // the edge opposite corner k
     const int g = m.twin(h);
+    const auto& x = m.triangle(t);
+    touched.insert(touched.end(), {x[0], x[1], x[2]});
+    if (g >= 0) touched.push_back(m.origin(HalfEdgeMesh::prev(g)));
     if (g >= 0 && m.canFlip(h)) {
         const auto a0 = triangleAngles(m, metric, t), a1 = triangleAngles(m, metric, g / 3);
         const double before =
@@ -65,14 +71,14 @@ int fixLargeAngle(HalfEdgeMesh& m, const core::MetricField* metric, int t, int k
         const int a = m.origin(h), b = m.target(h), c = m.origin(HalfEdgeMesh::prev(h)),
                   d = m.origin(HalfEdgeMesh::prev(g));
         const Point2 &pa = m.position(a), &pb = m.position(b), &pc = m.position(c), &pd = m.position(d);
-        const auto n0 = cornerAngles(pa, pd, pc, triangleMetric(metric, pa, pd, pc));
-        const auto n1 = cornerAngles(pd, pb, pc, triangleMetric(metric, pd, pb, pc));
+        const auto n0 = cornerAngles(pa, pd, pc, triangleTensor(m, metric, a, d, c));
+        const auto n1 = cornerAngles(pd, pb, pc, triangleTensor(m, metric, d, b, c));
         const double after = std::max(*std::max_element(n0.begin(), n0.end()), *std::max_element(n1.begin(), n1.end()));
         if (after < before && m.flip(h)) return 1;
     }
     const int a = m.origin(h), b = m.target(h), c = m.origin(HalfEdgeMesh::prev(h));
     const Point2 &pa = m.position(a), &pb = m.position(b), &pc = m.position(c);
-    const core::Tensor2 mt = triangleMetric(metric, pa, pb, pc);
+    const core::Tensor2 mt = triangleTensor(m, metric, t);
     const Point2 e = pb - pa;
     const double tau = std::clamp(mt.dot(pc - pa, e) / std::max(mt.quad(e), 1e-300), 0.25, 0.75);
     const Point2 q = m.splitPoint(h, pa + tau * e);
@@ -82,15 +88,16 @@ int fixLargeAngle(HalfEdgeMesh& m, const core::MetricField* metric, int t, int k
         ok = ok && positiveTriangle(pb, q, pd) && positiveTriangle(q, pa, pd);
     }
     if (!ok) return 0;
-    m.split(h, q);
+    touched.push_back(m.split(h, q));
     return 2;
 }
 
 /// Collapses the shortest edge of triangle t when that raises the worst angle around it.
-bool fixSmallAngle(HalfEdgeMesh& m, const core::MetricField* metric, int t, double oldMin, double maxBound) {
+/// The kept vertex (a corner of every changed triangle) is appended to `touched`.
+bool fixSmallAngle(HalfEdgeMesh& m, const core::MetricField* metric, int t, double oldMin, double maxBound,
+                   std::vector<int>& touched) {
     const auto& x = m.triangle(t);
-    const Point2 &p0 = m.position(x[0]), &p1 = m.position(x[1]), &p2 = m.position(x[2]);
-    const core::Tensor2 mt = triangleMetric(metric, p0, p1, p2);
+    const core::Tensor2 mt = triangleTensor(m, metric, t);
     int k = 0;  // edge k runs from corner k to corner k + 1
     double best = 1e300;
     for (int j = 0; j < 3; ++j) {
@@ -107,7 +114,10 @@ bool fixSmallAngle(HalfEdgeMesh& m, const core::MetricField* metric, int t, doub
             lo = std::min(lo, lo2);
             hi = std::max(hi, hi2);
         }
-        if (lo > oldMin && hi <= std::max(maxBound, 0.0) && m.collapse(a, b, q)) return true;
+        if (lo > oldMin && hi <= std::max(maxBound, 0.0) && m.collapse(a, b, q)) {
+            touched.push_back(b);
+            return true;
+        }
     }
     return false;
 }
@@ -124,43 +134,102 @@ std::size_t countBadAngles(const HalfEdgeMesh& m, const core::MetricField* metri
     return bad;
 }
 
+namespace {
+
+bool outside(const std::array<double, 3>& a, double minDeg, double maxDeg) {
+    return *std::min_element(a.begin(), a.end()) < minDeg || *std::max_element(a.begin(), a.end()) > maxDeg;
+}
+
+/// `list` plus the live triangles around `vertices`, sorted, each once, dead slots dropped.
+std::vector<int> withTrianglesAround(const HalfEdgeMesh& m, std::vector<int> list, const std::vector<int>& vertices) {
+    for (int v : vertices)
+        if (m.vertexAlive(v)) m.forEachOutgoing(v, [&](int h) { list.push_back(h / 3); });
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    std::erase_if(list, [&](int t) { return !m.triangleAlive(t); });
+    return list;
+}
+
+/// One round of repairs on the triangles in `todo` (every live triangle when null): flips, large-angle then
+/// small-angle fixes, flips and smoothing; returns the number of edits and appends to `touched` the
+/// corners of every triangle the round changed.
+std::size_t repairRound(HalfEdgeMesh& m, const core::MetricField* metric, const AngleBoundsOptions& o,
+                        const std::vector<int>* todo, std::vector<int>& touched, AngleBoundsResult& r) {
+    const auto all = [&] {
+        std::vector<int> t;
+        for (int k = 0; k < m.triangleSlots(); ++k)
+            if (m.triangleAlive(k)) t.push_back(k);
+        return t;
+    };
+    const auto flips = [&] {
+        if (!todo) return flipEdges(m, metric, FlipOptions{}).flips;
+        const std::vector<int> around = touched;
+        return flipEdgesNear(m, metric, FlipOptions{}, around, &touched).flips;
+    };
+    std::size_t ops = flips();
+    r.flips += ops;
+    for (int t : todo ? withTrianglesAround(m, *todo, touched) : all()) {
+        if (!m.triangleAlive(t)) continue;
+        const auto a = triangleAngles(m, metric, t);
+        const int k = int(std::max_element(a.begin(), a.end()) - a.begin());
+        if (a[std::size_t(k)] <= o.maxAngleDeg) continue;
+        const int done = fixLargeAngle(m, metric, t, k, touched);
+        r.flips += done == 1;
+        r.splits += done == 2;
+        ops += done != 0;
+    }
+    for (int t : todo ? withTrianglesAround(m, *todo, touched) : all()) {
+        if (!m.triangleAlive(t)) continue;
+        const auto a = triangleAngles(m, metric, t);
+        const double lo = *std::min_element(a.begin(), a.end());
+        if (lo >= o.minAngleDeg || !fixSmallAngle(m, metric, t, lo, std::max(o.maxAngleDeg, 90.0), touched)) continue;
+        ++r.collapses;
+        ++ops;
+    }
+    r.flips += flips();
+    if (o.smoothingIterations > 0) {
+        SmoothingOptions s;
+        s.maxIterations = o.smoothingIterations;
+        Smoother sm(m, metric, s);
+        if (todo) sm.init(touched);
+        r.flips += sm.run().flips;
+        touched.insert(touched.end(), sm.touchedVertices().begin(), sm.touchedVertices().end());
+    }
+    return ops;
+}
+
+}  // namespace
+
 AngleBoundsResult removeBadAngles(HalfEdgeMesh& m, const core::MetricField* metric, const AngleBoundsOptions& o) {
     if (!(o.minAngleDeg >= 0 && o.minAngleDeg < 60) || !(o.maxAngleDeg > 60 && o.maxAngleDeg <= 180))
         throw core::InputError("angle bounds: need 0 <= min < 60 < max <= 180 degrees, got " +
                                std::to_string(o.minAngleDeg) + ", " + std::to_string(o.maxAngleDeg));
     AngleBoundsResult r;
-    r.badBefore = r.badAfter = countBadAngles(m, metric, o.minAngleDeg, o.maxAngleDeg);
+    // The bad triangles, kept exact round by round: a triangle none of whose corners a round
+    // touched kept its angles, so only the bad ones and those around the touched corners are measured.
+    std::vector<int> bad;
+    for (int t = 0; t < m.triangleSlots(); ++t)
+        if (m.triangleAlive(t) && outside(triangleAngles(m, metric, t), o.minAngleDeg, o.maxAngleDeg)) bad.push_back(t);
+    r.badBefore = r.badAfter = bad.size();
     std::size_t best = r.badBefore;
     int stale = 0;
     while (r.badAfter > 0 && r.iterations < o.maxIterations) {
         ++r.iterations;
-        std::size_t ops = flipEdges(m, metric, FlipOptions{}).flips;
-        r.flips += ops;
-        for (int t = 0, n = m.triangleSlots(); t < n; ++t) {
-            if (!m.triangleAlive(t)) continue;
-            const auto a = triangleAngles(m, metric, t);
-            const int k = int(std::max_element(a.begin(), a.end()) - a.begin());
-            if (a[std::size_t(k)] <= o.maxAngleDeg) continue;
-            const int done = fixLargeAngle(m, metric, t, k);
-            r.flips += done == 1;
-            r.splits += done == 2;
-            ops += done != 0;
+        std::vector<int> touched;
+        for (int t : bad) touched.insert(touched.end(), m.triangle(t).begin(), m.triangle(t).end());
+        const std::size_t ops = repairRound(m, metric, o, o.local ? &bad : nullptr, touched, r);
+        if (o.local) {
+            bad = withTrianglesAround(m, std::move(bad), touched);
+            std::erase_if(bad,
+                          [&](int t) { return !outside(triangleAngles(m, metric, t), o.minAngleDeg, o.maxAngleDeg); });
+            r.badAfter = bad.size();
+        } else {
+            r.badAfter = countBadAngles(m, metric, o.minAngleDeg, o.maxAngleDeg);
+            bad.clear();
+            for (int t = 0; t < m.triangleSlots(); ++t)
+                if (m.triangleAlive(t) && outside(triangleAngles(m, metric, t), o.minAngleDeg, o.maxAngleDeg))
+                    bad.push_back(t);
         }
-        for (int t = 0, n = m.triangleSlots(); t < n; ++t) {
-            if (!m.triangleAlive(t)) continue;
-            const auto a = triangleAngles(m, metric, t);
-            const double lo = *std::min_element(a.begin(), a.end());
-            if (lo >= o.minAngleDeg || !fixSmallAngle(m, metric, t, lo, std::max(o.maxAngleDeg, 90.0))) continue;
-            ++r.collapses;
-            ++ops;
-        }
-        r.flips += flipEdges(m, metric, FlipOptions{}).flips;
-        if (o.smoothingIterations > 0) {
-            SmoothingOptions s;
-            s.maxIterations = o.smoothingIterations;
-            r.flips += Smoother(m, metric, s).run().flips;
-        }
-        r.badAfter = countBadAngles(m, metric, o.minAngleDeg, o.maxAngleDeg);
         stale = r.badAfter < best ? 0 : stale + 1;
         best = std::min(best, r.badAfter);
         if (ops == 0 || stale >= 2) break;

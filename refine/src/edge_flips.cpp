@@ -7,7 +7,6 @@
 
 namespace riemesh::refine {
 
-using detail::metricAt;
 using detail::positiveTriangle;
 
 namespace {
@@ -23,11 +22,15 @@ Quad quadOf(const HalfEdgeMesh& m, int h) {
     return {m.origin(h), m.target(h), m.origin(HalfEdgeMesh::prev(h)), m.origin(HalfEdgeMesh::prev(m.twin(h)))};
 }
 
-double pairMinQuality(const Point2& p0, const Point2& p1, const Point2& p2, const Point2& q0, const Point2& q1,
-                      const Point2& q2, const core::MetricField* metric) {
-    const double a = core::triangleQuality(p0, p1, p2, detail::triangleMetric(metric, p0, p1, p2)).q;
-    const double b = core::triangleQuality(q0, q1, q2, detail::triangleMetric(metric, q0, q1, q2)).q;
-    return std::min(a, b);
+/// The smaller metric quality of triangles (p0, p1, p2) and (q0, q1, q2) of the mesh (vertex indices).
+double pairMinQuality(const HalfEdgeMesh& m, int p0, int p1, int p2, int q0, int q1, int q2,
+                      const core::MetricField* metric) {
+    const auto quality = [&](int a, int b, int c) {
+        return core::triangleQuality(m.position(a), m.position(b), m.position(c),
+                                     detail::triangleTensor(m, metric, a, b, c))
+            .q;
+    };
+    return std::min(quality(p0, p1, p2), quality(q0, q1, q2));
 }
 
 bool valenceFlipWanted(const HalfEdgeMesh& m, int h, const core::MetricField* metric, const FlipOptions& o) {
@@ -39,9 +42,8 @@ bool valenceFlipWanted(const HalfEdgeMesh& m, int h, const core::MetricField* me
     const int before = sq(va - ia) + sq(vb - ib) + sq(vc - ic) + sq(vd - id);
     const int after = sq(va - 1 - ia) + sq(vb - 1 - ib) + sq(vc + 1 - ic) + sq(vd + 1 - id);
     if (after >= before) return false;
-    const Point2 &pa = m.position(q.a), &pb = m.position(q.b), &pc = m.position(q.c), &pd = m.position(q.d);
-    const double oldQ = pairMinQuality(pa, pb, pc, pb, pa, pd, metric);
-    const double newQ = pairMinQuality(pa, pd, pc, pd, pb, pc, metric);
+    const double oldQ = pairMinQuality(m, q.a, q.b, q.c, q.b, q.a, q.d, metric);
+    const double newQ = pairMinQuality(m, q.a, q.d, q.c, q.d, q.b, q.c, metric);
     return newQ >= o.valenceQualityRatio * oldQ;
 }
 
@@ -51,7 +53,9 @@ bool violatesMetricDelaunay(const HalfEdgeMesh& m, int h, const core::MetricFiel
     if (m.twin(h) < 0 || m.isConstrained(h)) return false;
     const Quad q = quadOf(m, h);
     const Point2 &pa = m.position(q.a), &pb = m.position(q.b), &pc = m.position(q.c), &pd = m.position(q.d);
-    const core::Tensor2 t = metricAt(metric, 0.5 * (pa + pb));
+    // the metric of the edge: the mean of its ends' tensors (the metric linear along it, at its midpoint)
+    const core::Tensor2 t =
+        metric ? (m.vertexMetric(q.a, *metric) + m.vertexMetric(q.b, *metric)) * 0.5 : core::Tensor2::identity();
     // d strictly inside the circumellipse of abc in the metric (beyond the shared tolerance)
     return core::internal::metricInCircle(pa, pb, pc, pd, t).sign() == core::internal::Sign::Positive;
 }

@@ -4,6 +4,7 @@
 #include "riemesh/core/error.hpp"
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -44,8 +45,10 @@ void runSteps(HalfEdgeMesh& he, const core::MetricField* metric, const MeshOptim
     auto timed = [&](OptimizationStep step, auto&& run) {
         if (o.progress) o.progress(step);
         const auto t0 = Clock::now();
+        const std::clock_t c0 = std::clock();
         run();
-        r.steps.push_back({step, std::chrono::duration<double>(Clock::now() - t0).count()});
+        r.steps.push_back({step, std::chrono::duration<double>(Clock::now() - t0).count(),
+                           double(std::clock() - c0) / CLOCKS_PER_SEC});
     };
     if (o.remeshLength > 0)
         timed(OptimizationStep::Remesh, [&] {

@@ -1,5 +1,7 @@
 #include "riemesh/refine/mesh_topology.hpp"
 
+#include "riemesh/core/mesh_quality.hpp"
+
 #include "riemesh/core/error.hpp"
 #include "riemesh/core/internal/predicates.hpp"
 
@@ -256,6 +258,19 @@ HalfEdgeMesh::CurveNeighbours HalfEdgeMesh::curveNeighbours(int v) const {
         }
     }
     return r;
+}
+
+double HalfEdgeMesh::edgeLength(int h, const core::MetricField& metric, int samples) const {
+    if (&metric != cachedMetric_) forgetMetric(&metric);
+    const int g = twin(h), k = g < 0 ? h : std::min(h, g);
+    int u = origin(h), w = target(h);
+    if (u > w) std::swap(u, w);
+    const Point2 &pu = pos_[std::size_t(u)], &pw = pos_[std::size_t(w)];
+    if (std::size_t(k) >= lengthCache_.size()) lengthCache_.resize(3 * tri_.size());
+    CachedLength& c = lengthCache_[std::size_t(k)];
+    if (c.generation != metricGeneration_ || c.samples != samples || c.a != pu || c.b != pw)
+        c = {pu, pw, core::integratedLength(metric, pu, pw, samples), samples, metricGeneration_};
+    return c.length;
 }
 
 void HalfEdgeMesh::slideOnCurve(int v, double ds) {

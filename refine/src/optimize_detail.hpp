@@ -20,9 +20,27 @@ using core::Tensor2;
 /// The metric at p, the identity when there is no metric.
 inline Tensor2 metricAt(const core::MetricField* m, const Point2& p) { return m ? m->at(p) : Tensor2::identity(); }
 
-/// The metric of triangle abc: taken at its centroid.
-inline Tensor2 triangleMetric(const core::MetricField* m, const Point2& a, const Point2& b, const Point2& c) {
-    return m ? m->at((a + b + c) / 3.0) : Tensor2::identity();
+/// The metric at vertex v: looked up once per position and cached in the mesh
+/// (HalfEdgeMesh::vertexMetric); the identity when there is no metric.
+inline Tensor2 vertexTensor(const HalfEdgeMesh& mesh, const core::MetricField* m, int v) {
+    return m ? mesh.vertexMetric(v, *m) : Tensor2::identity();
+}
+
+/// The metric of a triangle from its corners' tensors: their mean, i.e. the metric interpolated
+/// linearly over the triangle and taken at its centroid (the convention of metrics given per
+/// vertex, as BAMG and MMG use them).
+inline Tensor2 meanTensor(const Tensor2& a, const Tensor2& b, const Tensor2& c) { return (a + b + c) * (1.0 / 3.0); }
+
+/// The metric of triangle (a, b, c) of the mesh, from the cached vertex tensors.
+inline Tensor2 triangleTensor(const HalfEdgeMesh& mesh, const core::MetricField* m, int a, int b, int c) {
+    if (!m) return Tensor2::identity();
+    return meanTensor(mesh.vertexMetric(a, *m), mesh.vertexMetric(b, *m), mesh.vertexMetric(c, *m));
+}
+
+/// The metric of live triangle t of the mesh (see triangleTensor).
+inline Tensor2 triangleTensor(const HalfEdgeMesh& mesh, const core::MetricField* m, int t) {
+    const auto& x = mesh.triangle(t);
+    return triangleTensor(mesh, m, x[0], x[1], x[2]);
 }
 
 /// Metric length of segment pq (integrated over `samples` pieces; Euclidean without a metric).

@@ -17,6 +17,11 @@ using detail::positiveTriangle;
 
 namespace {
 
+/// Metric length of the edge of h (cached in the mesh; Euclidean without a metric).
+double edgeLength(const HalfEdgeMesh& m, const core::MetricField* metric, int h, int samples) {
+    return metric ? m.edgeLength(h, *metric, samples) : (m.position(m.target(h)) - m.position(m.origin(h))).norm();
+}
+
 struct EdgeLen {
     double len;
     int a, b;
@@ -38,16 +43,20 @@ void forEachEdge(const HalfEdgeMesh& m, F&& f) {
 std::vector<EdgeLen> edgesBy(const HalfEdgeMesh& m, const core::MetricField* metric, int samples, bool longer,
                              double limit, const std::vector<int>* around = nullptr) {
     std::vector<EdgeLen> out;
-    const auto consider = [&](int a, int b) {
-        const double len = metricLength(metric, m.position(a), m.position(b), samples);
-        if (longer ? len > limit : len < limit) out.push_back({len, a, b});
+    const auto consider = [&](int h) {
+        const double len = edgeLength(m, metric, h, samples);
+        const int a = m.origin(h), b = m.target(h);
+        if (longer ? len > limit : len < limit) out.push_back({len, std::min(a, b), std::max(a, b)});
     };
     if (!around) {
-        forEachEdge(m, [&](int h) { consider(m.origin(h), m.target(h)); });
+        forEachEdge(m, consider);
     } else {
         for (int v : *around)
-            if (m.vertexAlive(v))
-                for (int x : m.neighbourVertices(v)) consider(std::min(v, x), std::max(v, x));
+            if (m.vertexAlive(v)) {
+                int last = -1;
+                m.forEachOutgoing(v, [&](int h) { consider(last = h); });
+                if (m.onBoundary(v)) consider(HalfEdgeMesh::prev(last));  // the boundary edge into v
+            }
     }
     std::sort(out.begin(), out.end(), [longer](const EdgeLen& x, const EdgeLen& y) {
         if (x.len != y.len) return longer ? x.len > y.len : x.len < y.len;
@@ -95,9 +104,7 @@ bool tryCollapse(HalfEdgeMesh& m, const core::MetricField* metric, int a, int b,
 
 std::vector<double> metricEdgeLengths(const HalfEdgeMesh& m, const core::MetricField* metric, int samples) {
     std::vector<double> out;
-    forEachEdge(m, [&](int h) {
-        out.push_back(metricLength(metric, m.position(m.origin(h)), m.position(m.target(h)), samples));
-    });
+    forEachEdge(m, [&](int h) { out.push_back(edgeLength(m, metric, h, samples)); });
     return out;
 }
 
@@ -145,8 +152,9 @@ std::size_t collapseShortEdges(HalfEdgeMesh& m, const core::MetricField* metric,
         const std::vector<EdgeLen> todo = edgesBy(m, metric, samples, false, low, pass > 0 ? &changed : nullptr);
         changed.clear();
         for (const EdgeLen& e : todo) {
-            if (!m.vertexAlive(e.a) || !m.vertexAlive(e.b) || edgeOf(m, e.a, e.b) < 0) continue;
-            if (metricLength(metric, m.position(e.a), m.position(e.b), samples) >= low) continue;
+            if (!m.vertexAlive(e.a) || !m.vertexAlive(e.b)) continue;
+            const int h = edgeOf(m, e.a, e.b);
+            if (h < 0 || edgeLength(m, metric, h, samples) >= low) continue;
             int kept = -1;
             if (tryCollapse(m, metric, e.a, e.b, high, samples))
                 kept = e.b;

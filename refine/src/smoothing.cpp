@@ -9,8 +9,9 @@
 
 namespace riemesh::refine {
 
+using detail::meanTensor;
 using detail::positiveTriangle;
-using detail::triangleMetric;
+using detail::triangleTensor;
 
 namespace {
 
@@ -61,17 +62,21 @@ double smoothingEnergy(const HalfEdgeMesh& mesh, const core::MetricField* metric
         if (!mesh.triangleAlive(t)) continue;
         const auto& x = mesh.triangle(t);
         const Point2 &a = mesh.position(x[0]), &b = mesh.position(x[1]), &c = mesh.position(x[2]);
-        e += odtTriangleEnergy(a, b, c, triangleMetric(metric, a, b, c));
+        e += odtTriangleEnergy(a, b, c, triangleTensor(mesh, metric, t));
     }
     return method == SmoothingMethod::Cpt ? 5 * e : e;
 }
 
 double smoothingEnergy(const core::TriMesh& mesh, const core::MetricField* metric, SmoothingMethod method) {
+    std::vector<core::Tensor2> tensors;  // per vertex, as HalfEdgeMesh::vertexMetric caches them
+    if (metric)
+        for (const Point2& p : mesh.vertices) tensors.push_back(metric->at(p));
+    const auto tensor = [&](int v) { return metric ? tensors[std::size_t(v)] : core::Tensor2::identity(); };
     double e = 0;
     for (const auto& x : mesh.triangles) {
         const Point2 &a = mesh.vertices[std::size_t(x[0])], &b = mesh.vertices[std::size_t(x[1])],
                      &c = mesh.vertices[std::size_t(x[2])];
-        e += odtTriangleEnergy(a, b, c, triangleMetric(metric, a, b, c));
+        e += odtTriangleEnergy(a, b, c, meanTensor(tensor(x[0]), tensor(x[1]), tensor(x[2])));
     }
     return method == SmoothingMethod::Cpt ? 5 * e : e;
 }
@@ -86,6 +91,7 @@ void Smoother::init() {
     result_.energies.push_back(smoothingEnergy(mesh_, metric_, options_.method));
     active_.assign(std::size_t(mesh_.vertexSlots()), 1);
     start_.clear();
+    touched_.clear();
     localStart_ = false;
     initialised_ = true;
     done_ = options_.maxIterations <= 0;
@@ -105,19 +111,28 @@ double Smoother::moveVertex(int v, double& energyChange, double& shortestEdge) {
     const VertexKind kind = mesh_.kind(v);
     if (kind == VertexKind::Corner || (kind == VertexKind::Curve && !options_.slideCurveVertices)) return 0;
     const Point2 p = mesh_.position(v);
-    // The star: triangles (v, b, c), counter-clockwise.
-    thread_local std::vector<std::pair<int, int>> star;
+    // The star: triangles (v, b, c), counter-clockwise, with the sum of the tensors of b and c
+    // (a triangle's metric is the mean of its corners' tensors: one lookup per candidate of v).
+    struct StarTriangle {
+        int b, c;
+        core::Tensor2 mbc;
+    };
+    thread_local std::vector<StarTriangle> star;
     star.clear();
-    mesh_.forEachOutgoing(v, [&](int h) { star.emplace_back(mesh_.target(h), mesh_.target(HalfEdgeMesh::next(h))); });
+    mesh_.forEachOutgoing(v, [&](int h) {
+        const int b = mesh_.target(h), c = mesh_.target(HalfEdgeMesh::next(h));
+        star.push_back({b, c, detail::vertexTensor(mesh_, metric_, b) + detail::vertexTensor(mesh_, metric_, c)});
+    });
+    const core::Tensor2 mv = detail::vertexTensor(mesh_, metric_, v);
     double shortest2 = std::numeric_limits<double>::infinity();
-    for (const auto& [b, c] : star)
+    for (const auto& [b, c, mbc] : star)
         shortest2 = std::min({shortest2, (mesh_.position(b) - p).squaredNorm(), (mesh_.position(c) - p).squaredNorm()});
     shortestEdge = std::sqrt(shortest2);
     double sumW = 0, e0 = 0, q0 = 1;
     Point2 sumOff(0, 0);
-    for (const auto& [b, c] : star) {
+    for (const auto& [b, c, mbc] : star) {
         const Point2 &pb = mesh_.position(b), &pc = mesh_.position(c);
-        const core::Tensor2 m = triangleMetric(metric_, p, pb, pc);
+        const core::Tensor2 m = (mv + mbc) * (1.0 / 3.0);
         double w = 0;
         if (options_.method == SmoothingMethod::Odt) {
             sumOff += weightedCircumOffset(p, pb, pc, m, w);
@@ -148,9 +163,10 @@ double Smoother::moveVertex(int v, double& energyChange, double& shortestEdge) {
                                                    : Point2(p + lambda * d);
         double e1 = 0;
         bool ok = true;
-        for (const auto& [b, c] : star) {
+        const core::Tensor2 mq = detail::metricAt(metric_, q);
+        for (const auto& [b, c, mbc] : star) {
             const Point2 &pb = mesh_.position(b), &pc = mesh_.position(c);
-            const core::Tensor2 m = triangleMetric(metric_, q, pb, pc);
+            const core::Tensor2 m = (mq + mbc) * (1.0 / 3.0);
             if (!positiveTriangle(q, pb, pc) || metricQuality(q, pb, pc, m) < qFloor) {
                 ok = false;
                 break;
@@ -176,10 +192,12 @@ double Smoother::tryFlip(int h, std::vector<int>& changed) {
               d = mesh_.origin(HalfEdgeMesh::prev(g));
     const Point2 &pa = mesh_.position(a), &pb = mesh_.position(b), &pc = mesh_.position(c), &pd = mesh_.position(d);
     if (!positiveTriangle(pa, pd, pc) || !positiveTriangle(pd, pb, pc)) return 0;
-    const double before = odtTriangleEnergy(pa, pb, pc, triangleMetric(metric_, pa, pb, pc)) +
-                          odtTriangleEnergy(pb, pa, pd, triangleMetric(metric_, pb, pa, pd));
-    const double after = odtTriangleEnergy(pa, pd, pc, triangleMetric(metric_, pa, pd, pc)) +
-                         odtTriangleEnergy(pd, pb, pc, triangleMetric(metric_, pd, pb, pc));
+    const core::Tensor2 ma = detail::vertexTensor(mesh_, metric_, a), mb = detail::vertexTensor(mesh_, metric_, b),
+                        mc = detail::vertexTensor(mesh_, metric_, c), md = detail::vertexTensor(mesh_, metric_, d);
+    const double before =
+        odtTriangleEnergy(pa, pb, pc, meanTensor(ma, mb, mc)) + odtTriangleEnergy(pb, pa, pd, meanTensor(mb, ma, md));
+    const double after =
+        odtTriangleEnergy(pa, pd, pc, meanTensor(ma, md, mc)) + odtTriangleEnergy(pd, pb, pc, meanTensor(md, mb, mc));
     if (!(after < before * (1 - 1e-12)) || !mesh_.flip(h)) return 0;
     changed.insert(changed.end(), {a, b, c, d});
     return after - before;
@@ -209,6 +227,7 @@ bool Smoother::step() {
         const double d = moveVertex(v, de, shortest);
         change += de;
         maxMove = std::max(maxMove, d);
+        if (d > 0) touched_.push_back(v);
         if (d > options_.activeMove * shortest) moved.push_back(v), activate(v);
     }
     std::size_t flips = 0;
@@ -227,6 +246,7 @@ bool Smoother::step() {
                 if (detail::EdgesNear::stillFlippable(mesh_, h)) visit(h);
         }
         for (int v : changed) activate(v);
+        touched_.insert(touched_.end(), changed.begin(), changed.end());
     }
     active_ = std::move(next);
     result_.flips += flips;

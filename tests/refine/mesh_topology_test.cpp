@@ -1,9 +1,12 @@
 #include "riemesh/refine/mesh_topology.hpp"
 
 #include "riemesh/core/error.hpp"
+#include "riemesh/core/mesh_quality.hpp"
 #include "test_meshes.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 using namespace riemesh;
 using namespace riemesh::refine;
@@ -147,4 +150,36 @@ TEST(MeshTopology, RejectsNonManifoldVerticesAndBadMeshes) {
     core::TriMesh unknownEdge = testmesh::latticeSquare(3);
     unknownEdge.edges = {{0, int(unknownEdge.vertices.size()) - 1, 1}};
     EXPECT_THROW(HalfEdgeMesh{unknownEdge}, core::InputError);
+}
+
+// The cached vertex tensors and edge lengths follow the vertices: a moved vertex is looked up
+// again, an edge whose end moved is measured again, and forgetMetric() picks up a metric that
+// changed in place.
+TEST(MeshTopology, MetricCacheFollowsMovesAndForget) {
+    core::GridGeometry g;
+    g.width = g.height = 11;
+    g.spacing = 0.1;
+    core::Grid2<core::Tensor2> t(g);
+    for (int r = 0; r < g.height; ++r)
+        for (int c = 0; c < g.width; ++c) {
+            const double w = 1 + g.position(r, c).x();
+            t(r, c) = core::Tensor2(w * w, 0, 1);
+        }
+    core::MetricField metric(std::move(t));
+    core::TriMesh mesh;
+    mesh.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}};
+    mesh.triangles = {{0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}};
+    HalfEdgeMesh m(mesh);
+    const int h = m.findHalfEdge(0, 4) >= 0 ? m.findHalfEdge(0, 4) : m.findHalfEdge(4, 0);
+    ASSERT_GE(h, 0);
+    EXPECT_NEAR(m.vertexMetric(4, metric).m11, 2.25, 1e-12);
+    EXPECT_DOUBLE_EQ(m.edgeLength(h, metric, 4), core::integratedLength(metric, {0, 0}, {0.5, 0.5}, 4));
+    m.setPosition(4, {0.7, 0.4});
+    EXPECT_NEAR(m.vertexMetric(4, metric).m11, 1.7 * 1.7, 1e-12);
+    EXPECT_DOUBLE_EQ(m.edgeLength(h, metric, 4), core::integratedLength(metric, {0, 0}, {0.7, 0.4}, 4));
+    EXPECT_DOUBLE_EQ(m.edgeLength(h, metric, 2), core::integratedLength(metric, {0, 0}, {0.7, 0.4}, 2));
+    for (std::size_t k = 0; k < metric.tensors().size(); ++k) metric.tensors()[k] = core::Tensor2(9, 0, 9);
+    m.forgetMetric();
+    EXPECT_DOUBLE_EQ(m.vertexMetric(4, metric).m11, 9);
+    EXPECT_NEAR(m.edgeLength(h, metric, 4), 3 * std::hypot(0.7, 0.4), 1e-12);
 }

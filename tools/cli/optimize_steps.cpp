@@ -129,7 +129,9 @@ nlohmann::json reportOptimization(const refine::MeshOptimizationResult& r, const
     nlohmann::json steps = nlohmann::json::array();
     for (const refine::OptimizationStepRecord& s : r.steps) {
         steps.push_back(stepJson(r, o, s.step, ctx));
-        Stage::report(ctx, stageName(s.step, o), s.seconds);
+        char cpu[48];
+        std::snprintf(cpu, sizeof cpu, " (cpu %.3f s)", s.cpuSeconds);
+        Stage::report(ctx, std::string(stageName(s.step, o)) + cpu, s.seconds);
     }
     printQuality("after:", r.after, printLengths, ctx);
     return {{"steps", steps},

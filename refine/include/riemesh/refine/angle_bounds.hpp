@@ -1,6 +1,6 @@
 #pragma once
 /// \file angle_bounds.hpp
-/// Removal of triangles whose angles (in the metric at the triangle) fall outside
+/// Removal of triangles whose angles (in the metric of the triangle, the mean of its corners' tensors) fall outside
 /// [minAngleDeg, maxAngleDeg] (after Wang, Yan et al., IEEE TVCG 2019, "Isotropic surface remeshing without
 /// large and small angles"): large angles are removed by flipping or splitting the opposite
 /// edge (at the metric foot of the altitude), small angles by collapsing the shortest edge
@@ -23,7 +23,12 @@ struct AngleBoundsOptions {
     double maxAngleDeg = 120;     ///< largest acceptable angle in the metric, degrees (in (60, 180])
     int maxIterations = 10;       ///< rounds
     int smoothingIterations = 2;  ///< ODT sweeps after each round (0 = none)
-    TopologyOptions topology;     ///< corner detection (TriMesh overload)
+    /// Local rounds: each round works on the bad triangles and their neighbourhood only (flips,
+    /// fixes and smoothing around them) and re-measures only the triangles it changed; false =
+    /// whole-mesh flips, fixes, smoothing and count every round (the result is the same in kind:
+    /// the same repairs, tried on every triangle instead of the bad ones).
+    bool local = true;
+    TopologyOptions topology;  ///< corner detection (TriMesh overload)
 };
 
 struct AngleBoundsResult {

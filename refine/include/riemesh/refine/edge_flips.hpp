@@ -6,8 +6,8 @@
 /// only when the two triangles form a strictly convex quad, so a flip never inverts a
 /// triangle and never moves the boundary.
 /// - **Metric Delaunay**: edge ab with apexes c (left) and d (right) is flipped when d lies
-///   strictly inside the circumcircle of abc measured in the metric of the edge (the tensor at
-///   the edge midpoint); with a constant metric this is the Delaunay triangulation of the
+///   strictly inside the circumcircle of abc measured in the metric of the edge (the mean of its
+///   ends' cached tensors: the metric linear along the edge, at its midpoint); with a constant metric this is the Delaunay triangulation of the
 ///   points mapped by M^{1/2}, and flipping ends (Lawson).
 /// - **Valence**: a flip is made when it lowers sum over the four vertices of
 ///   (valence - ideal)^2, with ideal 6 inside and round(boundary angle / 60 deg) + 1 on a

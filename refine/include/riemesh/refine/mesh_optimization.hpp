@@ -71,7 +71,8 @@ struct MeshOptimizationOptions {
 /// One step that ran.
 struct OptimizationStepRecord {
     OptimizationStep step = OptimizationStep::Remesh;
-    double seconds = 0;  ///< wall-clock time of the step
+    double seconds = 0;     ///< wall-clock time of the step
+    double cpuSeconds = 0;  ///< processor time of the step (std::clock: the whole process), seconds
 };
 
 struct MeshOptimizationResult {

@@ -25,6 +25,7 @@
 /// Every editing operation keeps the mesh manifold and consistently oriented; the
 /// geometric checks (no inverted triangle) are the caller's (see the optimisation steps).
 
+#include "riemesh/core/metric_field.hpp"
 #include "riemesh/core/point.hpp"
 #include "riemesh/core/trimesh.hpp"
 
@@ -103,6 +104,29 @@ public:
     const std::array<int, 3>& triangle(int t) const { return tri_[std::size_t(t)]; }
     /// Twice the signed area of triangle t.
     double doubleArea(int t) const;
+    /// The tensor of `metric` at vertex v, looked up once per vertex position and cached: a vertex
+    /// that moved (or a new one) is looked up again at its next use, another metric or
+    /// forgetMetric() starts the cache afresh. The optimisation steps measure every triangle and
+    /// edge from these (docs/design.md 2.7). The cache is mutable state: not for concurrent use.
+    const core::Tensor2& vertexMetric(int v, const core::MetricField& metric) const {
+        if (&metric != cachedMetric_) forgetMetric(&metric);
+        const std::size_t i = std::size_t(v);
+        if (i >= metricCache_.size()) metricCache_.resize(pos_.size());
+        CachedTensor& c = metricCache_[i];
+        if (c.generation != metricGeneration_ || c.at != pos_[i]) c = {pos_[i], metric.at(pos_[i]), metricGeneration_};
+        return c.tensor;
+    }
+    /// Metric length of the edge of half-edge h: core::integratedLength over `samples` pieces from
+    /// its lower-numbered end, measured once per position of its two ends and cached like
+    /// vertexMetric (an edge whose ends did not move is not measured again).
+    double edgeLength(int h, const core::MetricField& metric, int samples) const;
+    /// Drops every cached tensor and length in O(1) (the next uses go to `metric`). The caches
+    /// are keyed by the metric's address and the vertex positions: a metric changed in place, or
+    /// a new one built at the address of an old one, must be announced by this call.
+    void forgetMetric(const core::MetricField* metric = nullptr) const {
+        cachedMetric_ = metric;
+        if (++metricGeneration_ == 0) metricCache_.clear(), lengthCache_.clear(), metricGeneration_ = 1;
+    }
 
     // --- half-edges ---
     static int next(int h) { return h % 3 == 2 ? h - 2 : h + 1; }
@@ -190,7 +214,25 @@ private:
                        int renameTo);
     static std::uint64_t key(int a, int b);
 
+    /// A cached vertex tensor: valid while generation matches and the vertex is still at `at`.
+    struct CachedTensor {
+        Point2 at;
+        core::Tensor2 tensor;
+        unsigned generation = 0;
+    };
+
     std::vector<Point2> pos_;
+    /// A cached edge length: valid while generation and samples match and the ends are still at a, b.
+    struct CachedLength {
+        Point2 a, b;
+        double length = 0;
+        int samples = 0;
+        unsigned generation = 0;
+    };
+    mutable std::vector<CachedTensor> metricCache_;
+    mutable std::vector<CachedLength> lengthCache_;  ///< per half-edge slot (the smaller of the pair)
+    mutable const core::MetricField* cachedMetric_ = nullptr;
+    mutable unsigned metricGeneration_ = 1;
     std::vector<std::array<int, 3>> tri_;
     std::vector<int> twin_;
     std::vector<int> out_;  ///< per vertex: outgoing half-edge, -1 when deleted/unreferenced

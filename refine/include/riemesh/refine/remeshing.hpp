@@ -10,7 +10,8 @@
 /// Boundary conformity: a split of a boundary or feature edge puts the new vertex on the
 /// curve (arc-length midpoint); a curve vertex is only collapsed along its curve into its
 /// neighbour; corners are never removed or moved (see mesh_topology.hpp).
-/// Edge lengths are integrated along the edge (core::integratedLength with edgeSamples pieces).
+/// Edge lengths are integrated along the edge (core::integratedLength with edgeSamples pieces),
+/// once per position of the edge's ends (cached in the mesh, HalfEdgeMesh::edgeLength).
 
 #include "riemesh/core/metric_field.hpp"
 #include "riemesh/core/trimesh.hpp"

@@ -2,8 +2,10 @@
 /// \file smoothing.hpp
 /// ODT and CPT vertex smoothing, isotropic or in a metric (docs/design.md 2.7; Chen, IMR 2004).
 ///
-/// Each triangle T is measured under one tensor M_T, the metric at its centroid (identity
-/// without a metric); |T|_M = |T| sqrt(det M_T) is its area and |e|_M its edge lengths in M_T.
+/// Each triangle T is measured under one tensor M_T, the mean of its corners' tensors (the metric
+/// interpolated linearly over T, at its centroid; each vertex's tensor is looked up once per
+/// position and cached in the mesh, HalfEdgeMesh::vertexMetric; identity without a metric);
+/// |T|_M = |T| sqrt(det M_T) is its area and |e|_M its edge lengths in M_T.
 ///
 /// - **ODT** (optimal Delaunay triangulation, Chen 2004): the energy is the L1 error of the
 ///   piecewise-linear interpolant of u(x) = |x|^2_M, which per triangle is
@@ -110,6 +112,9 @@ public:
     /// init() if needed, then step() until done().
     const SmoothingResult& run();
     const SmoothingResult& result() const { return result_; }
+    /// The vertices moved since init() and the four of every flipped quad (may repeat): every
+    /// triangle the smoother changed has one of them as a corner (local checks after a run).
+    const std::vector<int>& touchedVertices() const { return touched_; }
 
 private:
     /// Moves vertex v (guarded); returns the displacement (0 when it did not move), its star's
@@ -120,6 +125,7 @@ private:
     double tryFlip(int h, std::vector<int>& changed);
     std::vector<char> active_;  ///< per vertex slot: visited in the next sweep
     std::vector<int> start_;    ///< init(start): the first sweep's vertices (empty: every vertex)
+    std::vector<int> touched_;  ///< see touchedVertices()
     bool localStart_ = false;   ///< init(start) was called
 
     HalfEdgeMesh& mesh_;
