@@ -11,7 +11,8 @@
 //   unit edges, mean q 0.956, min 0.63, 1.4 s.
 // - BM_AnisotropicSquareOptimized/L/R: the whole pipeline timed, meshing with L Lloyd
 //   iterations then the steps of `riemesh domain` in the metric: recipe R = 0 is
-//   `--flips --odt 5`, R = 1 is `--remesh 1 --flips --odt 10 --angles 35,110`.
+//   `--flips --odt 5`, R = 1 is `--remesh 1 --flips --odt 10 --angles 35,110`; counters cpu_s_STEP
+//   give each optimisation step's processor time (robust on a shared machine).
 // - BM_PslgSquare/F: the square [0, 10]^2, min angle 28, size 0.045 (about 100k triangles);
 //   F = 1 adds 1,000 interior segments (open cracks of length 0.09, random directions, one per
 //   cell of a 32 x 32 grid, 1,024 in all) and 1,000 free points (one per cell, 0.1 from the
@@ -303,6 +304,8 @@ void BM_AnisotropicSquareOptimized(benchmark::State& state) {
     state.counters["above_bound"] = double(r.trianglesAboveAtEnd);
     state.counters["valid"] = core::checkMesh(r.mesh).ok();
     state.counters["peak_MB"] = peakMB();
+    for (const refine::OptimizationStepRecord& step : r.optimization->steps)  // processor time of each step
+        state.counters[std::string("cpu_s_") + refine::toString(step.step)] = step.cpuSeconds;
 }
 BENCHMARK(BM_AnisotropicSquareOptimized)
     ->Args({6, 0})
