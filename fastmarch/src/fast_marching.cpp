@@ -4,12 +4,16 @@
 #include "riemesh/fastmarch/hopf_lax.hpp"
 
 #include "grid_cells.hpp"
+#include "radix_queue.hpp"
 
 #include <boost/heap/d_ary_heap.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
+#include <stdexcept>
+#include <string>
 
 namespace riemesh::fastmarch {
 
@@ -27,10 +31,7 @@ namespace {
 constexpr std::uint8_t kFar = 0, kWall = 1, kTrial = 2, kSettled = 3, kFirstEpoch = 4;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-struct Entry {
-    double value;
-    std::uint32_t node;
-};
+using Entry = detail::QueueEntry;
 // Boost heaps are max-heaps for their comparator: "a below b" when a is later (larger value).
 struct Later {
     bool operator()(const Entry& a, const Entry& b) const { return a.value > b.value; }
@@ -62,6 +63,13 @@ struct MutableQueue {
     }
 };
 
+// Radix heap (monotone): lazy insertion as LazyQueue.
+struct RadixQueue {
+    detail::RadixHeap heap;
+    void push(double v, std::uint32_t x, bool /*inHeap*/) { heap.push(Entry{v, x}); }
+    std::size_t bytes() const { return heap.bytes(); }
+};
+
 std::string pointText(const Point2& p) {
     std::ostringstream os;
     os << "(" << p.x() << ", " << p.y() << ")";
@@ -79,6 +87,7 @@ struct FastMarcher::Impl {
     std::vector<std::uint8_t> S;
     LazyQueue lazy;
     MutableQueue mut;
+    RadixQueue radix;
     std::vector<Source> sources;
     std::vector<std::uint32_t> targetNodes;  // corners of the target cells (inside the mask)
     std::vector<std::uint32_t> pending;      // target nodes not final yet in this propagation
@@ -87,8 +96,24 @@ struct FastMarcher::Impl {
     bool uniform = false;  // every node holds the same tensor
     std::size_t accepted = 0, acceptedRun = 0, touchedRun = 0;
 
-    bool heapEmpty() const { return opt.heap == HeapKind::Lazy ? lazy.heap.empty() : mut.heap.empty(); }
-    const Entry& heapTop() const { return opt.heap == HeapKind::Lazy ? lazy.heap.top() : mut.heap.top(); }
+    bool heapEmpty() const {
+        return opt.heap == HeapKind::Lazy ? lazy.heap.empty()
+                                          : (opt.heap == HeapKind::Radix ? radix.heap.empty() : mut.heap.empty());
+    }
+    const Entry& heapTop() const {
+        return opt.heap == HeapKind::Lazy ? lazy.heap.top()
+                                          : (opt.heap == HeapKind::Radix ? radix.heap.top() : mut.heap.top());
+    }
+    // Calls f(queue, std::bool_constant<uniform>) with the queue and metric kind of the options.
+    template <class F>
+    decltype(auto) dispatch(F&& f) {
+        auto withQueue = [&](auto& q) -> decltype(auto) {
+            return uniform ? f(q, std::true_type{}) : f(q, std::false_type{});
+        };
+        if (opt.heap == HeapKind::Lazy) return withQueue(lazy);
+        if (opt.heap == HeapKind::Radix) return withQueue(radix);
+        return withQueue(mut);
+    }
 
     StopReason reason(bool* isDone) const {
         *isDone = true;
@@ -173,25 +198,25 @@ struct FastMarcher::Impl {
     }
     // Accepts one node (heap and metric kinds dispatched once per call).
     void stepAny() {
-        if (opt.heap == HeapKind::Lazy)
-            uniform ? stepT<true>(lazy) : stepT<false>(lazy);
-        else
-            uniform ? stepT<true>(mut) : stepT<false>(mut);
+        dispatch([&](auto& q, auto u) { stepT<decltype(u)::value>(q); });
     }
     void runAny() {
-        if (opt.heap == HeapKind::Lazy)
-            uniform ? runT<true>(lazy) : runT<false>(lazy);
-        else
-            uniform ? runT<true>(mut) : runT<false>(mut);
+        dispatch([&](auto& q, auto u) { runT<decltype(u)::value>(q); });
     }
     template <class Q>
     void seed(Q& q, const Source& s, int label);
+    template <bool Uniform, class Q>
+    std::size_t reopenT(Q& q, const std::vector<std::uint32_t>& nodes);
+    std::size_t reopenAny(const std::vector<std::uint32_t>& nodes) {
+        return dispatch([&](auto& q, auto u) { return reopenT<decltype(u)::value>(q, nodes); });
+    }
 
-    void dropStaleLazy() {
-        while (!lazy.heap.empty()) {
-            const Entry& e = lazy.heap.top();
+    template <class Q>
+    void dropStale(Q& q) {
+        while (!q.heap.empty()) {
+            const Entry& e = q.heap.top();
             if (S[e.node] == kTrial && U[e.node] == e.value) break;
-            lazy.heap.pop();
+            q.heap.pop();
         }
     }
 
@@ -254,8 +279,45 @@ void FastMarcher::Impl::stepT(Q& q) {
     ++accepted;
     ++acceptedRun;
     relaxFrom<Uniform>(q, y);
-    if constexpr (std::is_same_v<Q, LazyQueue>) dropStaleLazy();
+    if constexpr (!std::is_same_v<Q, MutableQueue>) dropStale(q);
     updatePending(y);
+}
+
+// Forgets the nodes, then relaxes from every settled node of their stencils and grid
+// neighbours (each once): those values stay and seed the front into the region.
+template <bool Uniform, class Q>
+std::size_t FastMarcher::Impl::reopenT(Q& q, const std::vector<std::uint32_t>& nodes) {
+    const GridGeometry& g = U.geometry();
+    nextEpoch();
+    startPropagation();
+    for (std::uint32_t x : nodes) {
+        if (x >= S.size()) throw InputError("reopen: node " + std::to_string(x) + " is off the grid");
+        if (S[x] == kWall) continue;
+        U[x] = kInf;
+        L[x] = -1;
+        S[x] = kFar;
+    }
+    std::vector<std::uint32_t> border;
+    auto consider = [&](std::int64_t y) {
+        if (y < 0 || std::size_t(y) >= S.size() || S[std::size_t(y)] < kSettled) return;
+        border.push_back(std::uint32_t(y));
+    };
+    for (std::uint32_t x : nodes) {
+        if (S[x] != kFar) continue;
+        const StencilShape& sh = st.shape(x);
+        const std::uint8_t valid = st.validMask(x);
+        for (int k = 0; k < sh.count; ++k)
+            if (valid >> k & 1) consider(std::int64_t(x) + sh.linear[k]);
+        const int r = g.rowOf(x), c = g.colOf(x);
+        for (int dr = -1; dr <= 1; ++dr)
+            for (int dc = -1; dc <= 1; ++dc)
+                if ((dr || dc) && r + dr >= 0 && r + dr < g.height && c + dc >= 0 && c + dc < g.width)
+                    consider(std::int64_t(x) + std::int64_t(dr) * g.width + dc);
+    }
+    std::sort(border.begin(), border.end());
+    border.erase(std::unique(border.begin(), border.end()), border.end());
+    for (std::uint32_t y : border) relaxFrom<Uniform>(q, y);
+    return border.size();
 }
 
 template <class Q>
@@ -324,10 +386,7 @@ int FastMarcher::addSource(const Source& source) {
     Source s = source;
     if (s.label < 0) s.label = int(d.sources.size());
     d.sources.push_back(s);
-    if (d.opt.heap == HeapKind::Lazy)
-        d.seed(d.lazy, s, s.label);
-    else
-        d.seed(d.mut, s, s.label);
+    d.dispatch([&](auto& q, auto) { d.seed(q, s, s.label); });
     return s.label;
 }
 
@@ -351,6 +410,26 @@ std::size_t FastMarcher::insert(const Source& source) {
     return impl_->touchedRun;
 }
 
+std::size_t FastMarcher::reopen(const std::vector<std::uint32_t>& nodes) {
+    Impl& d = *impl_;
+    if (!d.heapEmpty()) throw std::logic_error("FastMarcher::reopen() needs a finished propagation (queue empty)");
+    return d.reopenAny(nodes);
+}
+
+void FastMarcher::restore(const FastMarchResult& result) {
+    Impl& d = *impl_;
+    const GridGeometry& g = d.st.geometry();
+    if (result.distance.size() != g.size() || result.labels.size() != g.size())
+        throw InputError("restore: the result's grid (" + std::to_string(result.distance.size()) +
+                         " nodes) differs from the marcher's (" + std::to_string(g.size()) + ")");
+    d.reset();
+    d.U = result.distance;
+    d.L = result.labels;
+    d.sources = result.sources;
+    for (std::size_t i = 0; i < d.S.size(); ++i)
+        if (d.S[i] != kWall && std::isfinite(d.U.data()[i])) d.S[i] = kSettled;
+}
+
 StopReason FastMarcher::stopReason() const {
     bool isDone = false;
     return impl_->reason(&isDone);
@@ -368,7 +447,7 @@ std::size_t FastMarcher::touchedInPropagation() const { return impl_->touchedRun
 std::size_t FastMarcher::memoryBytes() const {
     const Impl& d = *impl_;
     return d.st.memoryBytes() + d.U.size() * sizeof(double) + d.L.size() * sizeof(std::int32_t) + d.S.capacity() +
-           d.lazy.bytes() + d.mut.bytes();
+           d.lazy.bytes() + d.mut.bytes() + d.radix.bytes();
 }
 
 FastMarchResult FastMarcher::result() const {

@@ -126,6 +126,8 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
     RefinementOptions ro = refinementOptions(options);
     faceBounds(domain, options, ro);
     if (options.lloydIterations < 0) throw InputError("Lloyd iterations must be >= 0");
+    if (!(options.lloydCoarseShare >= 0 && options.lloydCoarseShare < 1))
+        throw InputError("Lloyd coarse share must be in [0, 1)");
     requireWithinBudget(estimateMeshSize(domain, metric, options), options);
     DomainMeshResult res;
     res.maxRadiusEdge = ro.maxRadiusEdge;
@@ -199,12 +201,24 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
         LloydOptions lo;
         lo.maxIterations = options.lloydIterations;
         res.lloydCanvas = lloydCanvas.geometry();
-        GeodesicLloyd lloyd(domain, lloydCanvas, refiner.points(), lo, fixed);
-        lloyd.init();
-        while (lloyd.step())
-            if (options.progress)
-                options.progress({"lloyd", int(lloyd.energy().size()) - 1, lloyd.points().size(), 0, since(t0)});
-        res.lloyd = lloyd.result();
+        int coarse = 0;
+        if (own && options.lloydIterations >= 4)
+            coarse = int(std::floor(std::clamp(options.lloydCoarseShare, 0.0, 1.0) * options.lloydIterations));
+        std::vector<MeshPoint> start = refiner.points();
+        auto iterate = [&](const DomainCanvas& cv, int iterations, int first) {
+            lo.maxIterations = iterations;
+            GeodesicLloyd lloyd(domain, cv, start, lo, fixed);
+            lloyd.init();
+            while (lloyd.step())
+                if (options.progress)
+                    options.progress(
+                        {"lloyd", first + int(lloyd.energy().size()) - 1, lloyd.points().size(), 0, since(t0)});
+            start = lloyd.points();
+            return lloyd.result();
+        };
+        if (coarse > 0) res.lloydCoarse = iterate(canvas, coarse, 0);
+        const int done = coarse > 0 ? res.lloydCoarse.iterations : 0;
+        res.lloyd = iterate(lloydCanvas, options.lloydIterations - done, done);
         res.seconds.lloyd = since(t);
 
         t = Clock::now();

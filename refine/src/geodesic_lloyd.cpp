@@ -32,11 +32,19 @@ const char* toString(LloydStop s) {
 
 namespace {
 
+/// The marcher options of Lloyd: the radix heap (the same fields as the 4-ary heap, about 14 %
+/// less CPU per march on the BAMG square, docs/figures.md).
+fastmarch::FastMarchOptions marchOptions() {
+    fastmarch::FastMarchOptions o;
+    o.heap = fastmarch::HeapKind::Radix;
+    return o;
+}
+
 fastmarch::FastMarchResult marchFrom(const DomainCanvas& cv, const std::vector<MeshPoint>& pts) {
     std::vector<fastmarch::Source> src;
     src.reserve(pts.size());
     for (const MeshPoint& p : pts) src.push_back(fastmarch::Source{p.position});
-    return fastmarch::fastMarch(cv.metric, src, {}, &cv.mask);
+    return fastmarch::fastMarch(cv.metric, src, marchOptions(), &cv.mask);
 }
 
 /// The same with a reused marcher (its stencils are built once).
@@ -79,6 +87,7 @@ struct GeodesicLloyd::Impl {
     std::unique_ptr<fastmarch::FastMarcher> fm;  ///< built once (stencils), re-initialised per march
     LloydStop stop = LloydStop::NotStarted;
     int iterations = 0;
+    std::size_t remarched = 0;
 
     void sortSegments() {
         bySegment.assign(domain->segments().size(), {});
@@ -90,6 +99,7 @@ struct GeodesicLloyd::Impl {
     }
     std::vector<MeshPoint> targets() const;
     std::vector<MeshPoint> blend(const std::vector<MeshPoint>& target, double alpha) const;
+    fastmarch::FastMarchResult march(const std::vector<MeshPoint>& trial);
     void iterate();
 };
 
@@ -132,7 +142,9 @@ std::vector<MeshPoint> GeodesicLloyd::Impl::targets() const {
 /// Points moved by alpha toward their targets (interior moves that leave the domain stay).
 std::vector<MeshPoint> GeodesicLloyd::Impl::blend(const std::vector<MeshPoint>& target, double alpha) const {
     std::vector<MeshPoint> out = points;
+    const double minMove = opt.minMove * cv->geometry().spacing;
     for (std::size_t i = 0; i < points.size(); ++i) {
+        if ((target[i].position - points[i].position).norm() * alpha <= minMove) continue;
         if (points[i].kind == PointKind::Segment) {
             const double t = points[i].t + alpha * (target[i].t - points[i].t);
             const auto& sg = domain->segments()[std::size_t(points[i].segment)];
@@ -147,6 +159,45 @@ std::vector<MeshPoint> GeodesicLloyd::Impl::blend(const std::vector<MeshPoint>& 
     return out;
 }
 
+/// The field of a trial: a local re-march of the cells that changed (see the file comment), or
+/// a full march when they cover most of the canvas. Leaves the marcher holding the trial.
+fastmarch::FastMarchResult GeodesicLloyd::Impl::march(const std::vector<MeshPoint>& trial) {
+    const std::size_t n = points.size();
+    std::vector<char> redo(n, 0);
+    for (std::size_t i = 0; i < n; ++i) redo[i] = trial[i].position != points[i].position;
+    const std::vector<char> moved = redo;
+    const core::GridGeometry& g = cv->geometry();
+    const auto& L = field.labels.data();
+    auto touch = [&](std::int32_t a, std::int32_t b) {
+        if (a < 0 || b < 0 || a == b) return;
+        if (moved[std::size_t(a)]) redo[std::size_t(b)] = 1;
+        if (moved[std::size_t(b)]) redo[std::size_t(a)] = 1;
+    };
+    for (int r = 0; r < g.height; ++r)
+        for (int c = 0; c < g.width; ++c) {
+            const std::int32_t a = L[g.index(r, c)];
+            if (c + 1 < g.width) touch(a, L[g.index(r, c + 1)]);
+            if (r + 1 < g.height) {
+                touch(a, L[g.index(r + 1, c)]);
+                if (c + 1 < g.width) touch(a, L[g.index(r + 1, c + 1)]);
+                if (c > 0) touch(a, L[g.index(r + 1, c - 1)]);
+            }
+        }
+    std::vector<std::uint32_t> nodes;
+    for (std::size_t k = 0; k < L.size(); ++k)
+        if (L[k] >= 0 && redo[std::size_t(L[k])]) nodes.push_back(std::uint32_t(k));
+    if (!opt.localUpdates || double(nodes.size()) > opt.maxLocalShare * double(L.size())) {
+        remarched += g.size();
+        return marchFrom(*fm, trial);
+    }
+    remarched += nodes.size();
+    fm->reopen(nodes);
+    for (std::size_t i = 0; i < n; ++i)
+        if (redo[i]) fm->addSource(fastmarch::Source{trial[i].position, int(i)});
+    fm->run();
+    return fm->result();
+}
+
 void GeodesicLloyd::Impl::iterate() {
     ++iterations;
     const std::vector<MeshPoint> target = targets();
@@ -154,7 +205,7 @@ void GeodesicLloyd::Impl::iterate() {
     double alpha = 1;
     for (int k = 0; k <= opt.maxBacktracks; ++k, alpha *= 0.5) {
         std::vector<MeshPoint> trial = blend(target, alpha);
-        fastmarch::FastMarchResult f = marchFrom(*fm, trial);
+        fastmarch::FastMarchResult f = march(trial);
         const double e = energyOf(*cv, f);
         if (e <= e0) {
             points = std::move(trial);
@@ -167,6 +218,7 @@ void GeodesicLloyd::Impl::iterate() {
                 stop = LloydStop::MaxIterations;
             return;
         }
+        fm->restore(field);
     }
     stop = LloydStop::NoDescent;
 }
@@ -177,6 +229,9 @@ GeodesicLloyd::GeodesicLloyd(const core::Domain& domain, const DomainCanvas& can
     if (options.maxIterations < 0) throw InputError("Lloyd: maxIterations must be >= 0");
     if (options.maxBacktracks < 0) throw InputError("Lloyd: maxBacktracks must be >= 0");
     if (!(options.relativeTolerance >= 0)) throw InputError("Lloyd: relativeTolerance must be >= 0");
+    if (!(options.minMove >= 0)) throw InputError("Lloyd: minMove must be >= 0");
+    if (!(options.maxLocalShare >= 0 && options.maxLocalShare <= 1))
+        throw InputError("Lloyd: maxLocalShare must be in [0, 1]");
     if (!fixed.empty() && fixed.size() != points.size())
         throw InputError("Lloyd: " + std::to_string(fixed.size()) + " fixed flags for " +
                          std::to_string(points.size()) + " points");
@@ -199,9 +254,9 @@ void GeodesicLloyd::init() {
     Impl& d = *impl_;
     d.points = d.input;
     d.sortSegments();
-    if (!d.fm)
-        d.fm = std::make_unique<fastmarch::FastMarcher>(d.cv->metric, fastmarch::FastMarchOptions{}, &d.cv->mask);
+    if (!d.fm) d.fm = std::make_unique<fastmarch::FastMarcher>(d.cv->metric, marchOptions(), &d.cv->mask);
     d.field = marchFrom(*d.fm, d.points);
+    d.remarched = d.cv->geometry().size();
     d.energy = {energyOf(*d.cv, d.field)};
     d.alphas.clear();
     d.iterations = 0;
@@ -228,7 +283,7 @@ const std::vector<MeshPoint>& GeodesicLloyd::points() const { return impl_->poin
 const std::vector<double>& GeodesicLloyd::energy() const { return impl_->energy; }
 
 LloydResult GeodesicLloyd::result() const {
-    return LloydResult{impl_->points, impl_->energy, impl_->alphas, impl_->stop, impl_->iterations};
+    return LloydResult{impl_->points, impl_->energy, impl_->alphas, impl_->stop, impl_->iterations, impl_->remarched};
 }
 
 LloydResult geodesicLloyd(const core::Domain& domain, const DomainCanvas& canvas, const std::vector<MeshPoint>& points,

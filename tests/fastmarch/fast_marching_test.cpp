@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 using namespace riemesh;
 using namespace riemesh::fastmarch;
@@ -52,7 +53,7 @@ TEST(FastMarcher, StepwiseAndOneShotAgree) {
     const core::GridGeometry g = squareGrid(81);
     const core::MetricField field = fmtest::sineShear().field(g);
     const std::vector<Source> sources = {Source{{-0.3, 0.2}}, Source{{0.5, -0.4}, 7, 0.1}};
-    for (HeapKind heap : {HeapKind::Lazy, HeapKind::Mutable}) {
+    for (HeapKind heap : {HeapKind::Lazy, HeapKind::Mutable, HeapKind::Radix}) {
         FastMarchOptions opt;
         opt.heap = heap;
         const FastMarchResult once = fastMarch(field, sources, opt);
@@ -68,10 +69,121 @@ TEST(FastMarcher, StepwiseAndOneShotAgree) {
         EXPECT_EQ(fm.sources()[1].label, 7);
         EXPECT_EQ(fm.sources()[0].label, 0);
     }
-    // the two heaps compute the same thing
-    FastMarchOptions lazy, mut;
+    // the three queues compute the same thing
+    FastMarchOptions lazy, mut, radix;
     mut.heap = HeapKind::Mutable;
+    radix.heap = HeapKind::Radix;
     EXPECT_EQ(fastMarch(field, sources, lazy).distance.data(), fastMarch(field, sources, mut).distance.data());
+    const FastMarchResult r = fastMarch(field, sources, radix);
+    EXPECT_EQ(fastMarch(field, sources, lazy).distance.data(), r.distance.data());
+    EXPECT_EQ(fastMarch(field, sources, lazy).labels.data(), r.labels.data());
+}
+
+// The radix heap is monotone: a source seeded below the last accepted value (into a
+// propagation stopped by the distance bound) re-bases it, and the result equals one march
+// from both sources.
+TEST(FastMarcher, RadixHeapTakesASourceBelowTheFront) {
+    const core::GridGeometry g = squareGrid(81);
+    const core::MetricField field = fmtest::swirl().field(g);
+    const std::vector<Source> both = {Source{{-0.5, -0.5}}, Source{{0.6, 0.5}}};
+    FastMarchOptions opt;
+    opt.heap = HeapKind::Radix;
+    const FastMarchResult full = fastMarch(field, both, opt);
+    opt.maxDistance = 0.4;
+    FastMarcher fm(field, opt);
+    fm.addSource(both[0]);
+    EXPECT_EQ(fm.run(), StopReason::DistanceBound);
+    fm.addSource(both[1]);
+    fm.run();
+    std::size_t reached = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        if (!(full.distance[i] <= 0.4)) continue;
+        ++reached;
+        EXPECT_EQ(fm.distance()[i], full.distance[i]) << "node " << i;
+    }
+    EXPECT_GT(reached, 100u);
+}
+
+// Moving a few of many sources: reopening their cells and the cells next to them and marching
+// again from the settled values around them gives the labels and distances of a full march
+// from the moved set (to 1e-12 relative), touching a fraction of the grid; restore() brings
+// the earlier state back exactly.
+TEST(FastMarcher, ReopenRemarchesMovedCellsLikeAFullMarch) {
+    const core::GridGeometry g = squareGrid(121);
+    const core::MetricField field = fmtest::sineShear().field(g);
+    std::vector<Source> sources;
+    for (const core::Point2& p : randomPoints(60, 5, 0.9)) sources.push_back(Source{p});
+    for (HeapKind heap : {HeapKind::Lazy, HeapKind::Radix}) {
+        FastMarchOptions opt;
+        opt.heap = heap;
+        FastMarcher fm(field, opt);
+        for (const Source& s : sources) fm.addSource(s);
+        fm.run();
+        const FastMarchResult before = fm.result();
+        std::vector<Source> moved = sources;
+        std::vector<char> redo(sources.size(), 0);
+        for (int i : {3, 17, 40}) {
+            moved[std::size_t(i)].position += core::Point2(0.03, -0.02);
+            redo[std::size_t(i)] = 1;
+        }
+        const std::vector<char> changed = redo;
+        for (int r = 0; r < g.height; ++r)  // the neighbours of the moved cells (8-connected)
+            for (int c = 0; c + 1 < g.width; ++c)
+                for (int dr : {0, 1})
+                    for (int dc : {-1, 0, 1}) {
+                        if ((dr == 0 && dc <= 0) || r + dr >= g.height || c + dc < 0) continue;
+                        const int a = before.labels(r, c), b = before.labels(r + dr, c + dc);
+                        if (changed[std::size_t(a)]) redo[std::size_t(b)] = 1;
+                        if (changed[std::size_t(b)]) redo[std::size_t(a)] = 1;
+                    }
+        std::vector<std::uint32_t> nodes;
+        for (std::size_t k = 0; k < g.size(); ++k)
+            if (redo[std::size_t(before.labels[k])]) nodes.push_back(std::uint32_t(k));
+        EXPECT_LT(nodes.size(), g.size() / 2);
+        EXPECT_GT(fm.reopen(nodes), 0u);
+        for (std::size_t i = 0; i < sources.size(); ++i)
+            if (redo[i]) fm.addSource(Source{moved[i].position, int(i)});
+        fm.run();
+        const FastMarchResult full = fastMarch(field, moved, opt);
+        expectSameResult(fm.distance(), full.distance, 1e-12);
+        EXPECT_EQ(fm.labels().data(), full.labels.data());
+        EXPECT_LE(fm.acceptedInPropagation(), 2 * nodes.size());
+        fm.restore(before);
+        EXPECT_EQ(fm.distance().data(), before.distance.data());
+        EXPECT_EQ(fm.labels().data(), before.labels.data());
+        EXPECT_TRUE(fm.done());
+        // A window cutting through cells, sources unchanged: the front from the values around
+        // it (and the sources seeding nodes inside it) rebuilds the same field.
+        nodes.clear();
+        for (int r = 30; r < 70; ++r)
+            for (int c = 40; c < 90; ++c) nodes.push_back(std::uint32_t(g.index(r, c)));
+        fm.reopen(nodes);
+        for (std::size_t i = 0; i < sources.size(); ++i) {
+            const core::Point2 q = g.toGrid(sources[i].position);
+            if (q.y() >= 24 && q.y() <= 76 && q.x() >= 34 && q.x() <= 96)
+                fm.addSource(Source{sources[i].position, int(i)});
+        }
+        fm.run();
+        expectSameResult(fm.distance(), before.distance, 1e-12);
+        EXPECT_EQ(fm.labels().data(), before.labels.data());
+    }
+}
+
+TEST(FastMarcher, ReopenNeedsAFinishedPropagation) {
+    const core::GridGeometry g = squareGrid(41);
+    const core::MetricField field = core::MetricField::constant(g, fmtest::rotatedMetric(3));
+    FastMarchOptions opt;
+    opt.maxDistance = 0.3;
+    FastMarcher fm(field, opt);
+    fm.addSource(Source{{0, 0}});
+    fm.run();
+    EXPECT_THROW(fm.reopen({0, 1}), std::logic_error);
+    FastMarcher other(field);
+    other.addSource(Source{{0, 0}});
+    other.run();
+    EXPECT_THROW(other.reopen({std::uint32_t(g.size())}), core::InputError);
+    const FastMarchResult small = fastMarch(core::MetricField::constant(squareGrid(11), fmtest::rotatedMetric(3)), {});
+    EXPECT_THROW(other.restore(small), core::InputError);
 }
 
 TEST(FastMarcher, StopCriteria) {

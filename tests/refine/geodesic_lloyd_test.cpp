@@ -143,6 +143,37 @@ TEST(GeodesicLloyd, AnisotropicEnergyNeverIncreases) {
     EXPECT_DOUBLE_EQ(r.energy.back(), refine::lloydEnergy(s.cv, r.points));
 }
 
+// Local re-marching (every trial re-marches only the changed cells and their neighbours) gives
+// the energies and points of full marches: the energy of each accepted state equals a full
+// march's to 1e-12 relative, the history matches the full-march run to the same tolerance,
+// and the local runs re-march fewer nodes.
+TEST(GeodesicLloyd, LocalRemarchEqualsFullMarch) {
+    const MetricField metric = rotatingMetric(square(-1, 11, 120), 1.0, 0.2, 10);
+    const LloydCase s = refined("square_hole.poly", &metric, 1.0);
+    refine::LloydOptions o;
+    o.maxIterations = 6;
+    o.minMove = 0.5;
+    o.maxLocalShare = 1;  // always local
+    o.localUpdates = false;
+    const auto full = refine::geodesicLloyd(s.dom, s.cv, s.points, o);
+    o.localUpdates = true;
+    refine::GeodesicLloyd l(s.dom, s.cv, s.points, o);
+    l.init();
+    while (l.step()) {
+        const double e = l.energy().back();
+        EXPECT_NEAR(e, refine::lloydEnergy(s.cv, l.points()), 1e-12 * e) << "iteration " << l.energy().size() - 1;
+    }
+    const auto local = l.result();
+    ASSERT_EQ(local.energy.size(), full.energy.size());
+    for (std::size_t k = 0; k < full.energy.size(); ++k)
+        EXPECT_NEAR(local.energy[k], full.energy[k], 1e-12 * full.energy[k]) << "iteration " << k;
+    for (std::size_t i = 0; i < full.points.size(); ++i)
+        EXPECT_LT((local.points[i].position - full.points[i].position).norm(), 1e-9) << "point " << i;
+    for (std::size_t k = 1; k < local.energy.size(); ++k) EXPECT_LE(local.energy[k], local.energy[k - 1]);
+    std::printf("re-marched nodes: local %zu, full %zu\n", local.remarchedNodes, full.remarchedNodes);
+    EXPECT_LT(local.remarchedNodes, full.remarchedNodes);
+}
+
 // The step-wise contract: step() before init() throws std::logic_error, done() is false before
 // init(), and run() on a fresh object (it calls init() itself) equals init() + step() until done().
 TEST(GeodesicLloyd, StepwiseEqualsOneShot) {

@@ -29,10 +29,11 @@
 
 namespace riemesh::fastmarch {
 
-/// Priority queue implementation (both are Boost.Heap 4-ary heaps).
+/// Priority queue implementation (Lazy and Mutable are Boost.Heap 4-ary heaps).
 enum class HeapKind {
     Lazy,     ///< plain heap; a lowered node is pushed again and stale entries are skipped
     Mutable,  ///< mutable heap with one handle per node; lowered nodes are updated in place
+    Radix,    ///< monotone radix heap over the values' bits, lazy like Lazy (exact order)
 };
 
 /// Why a propagation stopped.
@@ -109,6 +110,19 @@ public:
     StopReason run();
     /// Local update: addSource() then run(); returns the number of nodes it touched.
     std::size_t insert(const Source& source);
+    /// Local re-march (values may rise): forgets the values and labels of `nodes` (walls are
+    /// skipped) and starts a propagation into them from the settled nodes around them (their
+    /// stencil and grid neighbours), whose values stay. Add the sources that now lie in or near
+    /// the region, then run(). The result equals a full march from the new sources when no
+    /// value outside the region depended on the old values inside it (the caller reopens a
+    /// margin, e.g. the cells around the ones that changed). Returns the number of settled
+    /// nodes the front starts from. Throws std::logic_error unless the queue is empty (a
+    /// propagation stopped early cannot be reopened) and InputError for a node off the grid.
+    std::size_t reopen(const std::vector<std::uint32_t>& nodes);
+    /// Replaces the state by `result` (a finished march on the same grid and mask, e.g. an
+    /// earlier result() of this marcher): values, labels and sources copied, every reached node
+    /// settled, queue empty. O(grid). Throws InputError when the grid sizes differ.
+    void restore(const FastMarchResult& result);
 
     /// The criterion that holds now (Exhausted when the heap is empty).
     StopReason stopReason() const;

@@ -83,6 +83,10 @@ struct DomainMeshOptions {
     /// global one. A region's max area (its .poly record) bounds its triangles' physical area.
     std::vector<std::pair<double, double>> regionSizes;
     int lloydIterations = 0;  ///< geodesic Lloyd iterations after refinement (0 = none)
+    /// Coarse-to-fine Lloyd: with at least 4 iterations and the automatic spacing, the first
+    /// floor(share x lloydIterations) run on the steering canvas (1.5 nodes per target edge,
+    /// about 4 times fewer nodes), the rest on Lloyd's canvas (unitless, in [0, 1); 0 = all fine).
+    double lloydCoarseShare = 0.6;
     /// Point budget (points): meshDomain refuses at once when the estimate of the size
     /// (estimateMeshSize) exceeds it, and each refinement stops with an error when it reaches it.
     std::size_t maxPoints = 20'000'000;
@@ -123,7 +127,8 @@ struct DomainMeshResult {
     RefinementStop stop = RefinementStop::NotStarted;  ///< of the last refinement
     RefinementStats refinement;                        ///< first refinement
     RefinementStats rerefinement;                      ///< refinement after Lloyd (zero without Lloyd)
-    LloydResult lloyd;                                 ///< Lloyd history (empty without Lloyd)
+    LloydResult lloyd;                                 ///< Lloyd history on Lloyd's canvas (empty without Lloyd)
+    LloydResult lloydCoarse;    ///< the coarse iterations before it, on the steering canvas (empty when none ran)
     core::GridGeometry canvas;  ///< the canvas grid of the last refinement (and of the size calibration)
     core::GridGeometry
         lloydCanvas;              ///< the canvas grid of Lloyd and of the refinement seeding it (empty without Lloyd)

@@ -20,6 +20,12 @@
 ///    (`maxBacktracks` halvings), fast-march the moved sites and accept the first alpha whose
 ///    energy does not exceed the current one. If none does, the sites stay and the run stops
 ///    (NoDescent). Hence the recorded energies never increase.
+/// Local re-marching (LloydOptions::localUpdates): a trial re-marches only the cells of the
+/// points that moved and of their neighbours (cells sharing a canvas edge or corner, read from
+/// the labels), seeded from the unchanged values around them (FastMarcher::reopen()); the
+/// margin of one cell keeps every value outside the region independent of the old values
+/// inside it, so the field equals a full march's (to rounding; tested). A rejected trial
+/// restores the accepted field.
 /// Stops: Converged (relative decrease below `relativeTolerance`), MaxIterations, NoDescent.
 
 #include "riemesh/core/domain.hpp"
@@ -48,6 +54,15 @@ struct LloydOptions {
     int maxIterations = 10;           ///< iteration budget (iterations)
     double relativeTolerance = 1e-4;  ///< converged when (E_old - E_new) <= this x E_old (unitless)
     int maxBacktracks = 4;            ///< step halvings per iteration
+    /// A point whose step would move it by at most this many canvas spacings stays (physical
+    /// length / spacing; 0 = every point moves). Sites that stay keep their cells as they are.
+    double minMove = 0;
+    /// Re-march only the cells of the points that moved and the cells next to them (see the
+    /// file comment); false = one full march per trial.
+    bool localUpdates = true;
+    /// With localUpdates, a full march instead when the cells to re-march hold more than this
+    /// share of the canvas nodes (unitless, in [0, 1]).
+    double maxLocalShare = 0.7;
 };
 
 struct LloydResult {
@@ -56,6 +71,9 @@ struct LloydResult {
     std::vector<double> stepLength;  ///< alpha accepted at each iteration
     LloydStop stop = LloydStop::NotStarted;
     int iterations = 0;  ///< iterations run (accepted or not)
+    /// Canvas nodes re-marched over all trials, the initial march included (a full march
+    /// counts every node of the mask).
+    std::size_t remarchedNodes = 0;
 };
 
 /// Step-wise geodesic Lloyd.
