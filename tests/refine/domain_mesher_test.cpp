@@ -93,13 +93,16 @@ void expectUnitMesh(const Domain& dom, const MetricField& metric, double minShar
         ++counted;
         over += q.triangles[t].radiusEdge > std::numbers::sqrt2 * 1.01;
     }
-    std::printf("unit mesh: %zu small angles, %zu of %zu triangles exempt\n", zones.size(),
-                q.triangles.size() - counted, q.triangles.size());
+    std::printf("unit mesh: %.2f %% unit edges, %zu small angles, %zu of %zu triangles exempt\n",
+                100 * q.shareEdgesNearTarget, zones.size(), q.triangles.size() - counted, q.triangles.size());
     EXPECT_LE(q.triangles.size() - counted, exemptionCap(dom, zones, q.triangles.size()));
     // The refiner measures in the canvas copy of the metric at the centroid, like the quality
     // module: exact for a constant metric, to interpolation (1%) for a varying one.
     EXPECT_EQ(over, 0u) << over << " of " << counted << " triangles above the bound";
     for (std::size_t k = 1; k < r.lloyd.energy.size(); ++k) EXPECT_LE(r.lloyd.energy[k], r.lloyd.energy[k - 1]);
+    EXPECT_GT(r.lloydCoarse.iterations, 0);  // coarse to fine ran
+    for (std::size_t k = 1; k < r.lloydCoarse.energy.size(); ++k)
+        EXPECT_LE(r.lloydCoarse.energy[k], r.lloydCoarse.energy[k - 1]);
 }
 
 }  // namespace
@@ -128,6 +131,11 @@ TEST(DomainMesher, BadInput) {
     o = {};
     o.targetEdge = -1;
     EXPECT_THROW(refine::meshDomain(dom, nullptr, o), core::InputError);
+    for (double share : {-0.1, 1.0}) {
+        o = {};
+        o.lloydCoarseShare = share;
+        EXPECT_THROW(refine::meshDomain(dom, nullptr, o), core::InputError) << share;
+    }
     o = {};
     const MetricField small = MetricField::euclidean(square(0, 5, 10));
     EXPECT_THROW(refine::meshDomain(dom, &small, o), core::InputError);

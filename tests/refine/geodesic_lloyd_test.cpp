@@ -217,4 +217,10 @@ TEST(GeodesicLloyd, BadInput) {
     EXPECT_THROW(refine::GeodesicLloyd(s.dom, s.cv, s.points, o), core::InputError);
     EXPECT_THROW(refine::GeodesicLloyd(s.dom, s.cv, s.points, {}, std::vector<char>(3, 0)), core::InputError);
     EXPECT_THROW(refine::GeodesicLloyd(s.dom, s.cv, {}, {}), core::InputError);
+    o = {};
+    o.minMove = -1;
+    EXPECT_THROW(refine::GeodesicLloyd(s.dom, s.cv, s.points, o), core::InputError);
+    o = {};
+    o.maxLocalShare = 1.5;
+    EXPECT_THROW(refine::GeodesicLloyd(s.dom, s.cv, s.points, o), core::InputError);
 }

@@ -24,13 +24,21 @@
 //   triangles, CGAL matched as above; the memory each adds is measured in a forked child.
 // - BM_LetterMillion: samples/letter_a.poly at 28 degrees and about one million triangles:
 //   seconds and the peak of a forked child.
+// - BM_LloydSquare/C: the unit square with the benchmark metric on 201 x 201 nodes, size 1,
+//   10 Lloyd iterations (as `riemesh domain ... --size 1 --lloyd 10`); C = tenths of the
+//   iterations on the coarse steering canvas (0 = all on Lloyd's canvas, 6 = the default).
+//   Counters: the Lloyd stage's seconds, re-marched nodes, unit-edge share and mean q.
+// - BM_LloydMarch/Q: one multi-source march of Lloyd's canvas of that square (606 x 606 nodes)
+//   from 1,541 random sources; Q = 0 the 4-ary lazy heap, 1 the radix heap.
 // Run one benchmark per process for a meaningful peak: --benchmark_filter=BM_EuclideanHoles
 
 #include "bench_memory.hpp"
 
 #include "riemesh/core/domain.hpp"
 #include "riemesh/core/mesh_quality.hpp"
+#include "riemesh/fastmarch/fast_marching.hpp"
 #include "riemesh/refine/conforming_triangulation.hpp"
+#include "riemesh/refine/domain_canvas.hpp"
 #include "riemesh/refine/domain_mesher.hpp"
 #include "riemesh/refine/reference_mesher.hpp"
 
@@ -241,22 +249,33 @@ refine::DomainMeshOptions squareOptions(int lloyd) {
     return o;
 }
 
-void BM_AnisotropicSquare(benchmark::State& state) {
+/// Times meshDomain on the unit square; returns the last result.
+refine::DomainMeshResult timeSquare(benchmark::State& state, const core::MetricField& metric,
+                                    const refine::DomainMeshOptions& o) {
     const core::Domain dom = unitSquare();
-    const core::MetricField metric = issueMetric(401);
-    const refine::DomainMeshOptions o = squareOptions(int(state.range(0)));
     refine::DomainMeshResult r;
     for (auto _ : state) {
         r = refine::meshDomain(dom, &metric, o);
         benchmark::DoNotOptimize(r.mesh.triangles.data());
     }
+    return r;
+}
+
+/// Quality of a unit mesh, measured at length 1 in the metric.
+core::QualityReport unitQuality(const refine::DomainMeshResult& r, const core::MetricField& metric) {
+    core::QualityOptions qo;
+    qo.targetLength = 1;
+    return core::measureQuality(r.mesh, &metric, qo);
+}
+
+void BM_AnisotropicSquare(benchmark::State& state) {
+    const core::MetricField metric = issueMetric(401);
+    const refine::DomainMeshResult r = timeSquare(state, metric, squareOptions(int(state.range(0))));
     double area = 0;  // metric area, for the ideal count
     const auto& g = metric.geometry();
     for (std::size_t k = 0; k < g.size(); ++k) area += std::sqrt(metric.node(k).det());
     area *= 1.0 / double(g.size());
-    core::QualityOptions qo;
-    qo.targetLength = 1;
-    const auto q = core::measureQuality(r.mesh, &metric, qo);
+    const auto q = unitQuality(r, metric);
     state.counters["tri"] = double(r.mesh.triangles.size());
     state.counters["ideal_tri"] = area / (std::sqrt(3.0) / 4);
     state.counters["unit_edges_%"] = 100 * q.shareEdgesNearTarget;
@@ -268,6 +287,48 @@ void BM_AnisotropicSquare(benchmark::State& state) {
     state.counters["peak_MB"] = peakMB();
 }
 BENCHMARK(BM_AnisotropicSquare)->Arg(0)->Arg(6)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_LloydSquare(benchmark::State& state) {
+    const core::MetricField metric = issueMetric(201);
+    refine::DomainMeshOptions o;
+    o.targetEdge = 1;
+    o.lloydIterations = 10;
+    o.lloydCoarseShare = 0.1 * double(state.range(0));
+    const refine::DomainMeshResult r = timeSquare(state, metric, o);
+    const auto q = unitQuality(r, metric);
+    state.counters["tri"] = double(r.mesh.triangles.size());
+    state.counters["unit_edges_%"] = 100 * q.shareEdgesNearTarget;
+    state.counters["q_mean"] = q.q.mean;
+    state.counters["s_refine"] = r.seconds.refine;
+    state.counters["s_lloyd"] = r.seconds.lloyd;
+    state.counters["remarched"] = double(r.lloyd.remarchedNodes + r.lloydCoarse.remarchedNodes);
+}
+BENCHMARK(BM_LloydSquare)->Arg(0)->Arg(6)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_LloydMarch(benchmark::State& state) {
+    const core::Domain dom = unitSquare();
+    const core::MetricField metric = issueMetric(201);
+    refine::CanvasOptions co;
+    co.targetEdge = 1;
+    const refine::DomainCanvas cv = refine::makeDomainCanvas(dom, &metric, co);
+    fastmarch::FastMarchOptions fo;
+    fo.heap = state.range(0) ? fastmarch::HeapKind::Radix : fastmarch::HeapKind::Lazy;
+    fastmarch::FastMarcher fm(cv.metric, fo, &cv.mask);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(0.01, 0.99);
+    std::vector<core::Point2> pts;
+    for (int i = 0; i < 1541; ++i) pts.emplace_back(u(rng), u(rng));
+    for (auto _ : state) {
+        fm.init();
+        for (const core::Point2& p : pts) fm.addSource(fastmarch::Source{p});
+        fm.run();
+        benchmark::DoNotOptimize(fm.distance().data().data());
+    }
+    state.counters["nodes"] = double(cv.geometry().size());
+    state.counters["s_per_node"] = benchmark::Counter(
+        double(cv.geometry().size()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_LloydMarch)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 /// The optimisation recipes of BM_AnisotropicSquareOptimized, as `riemesh domain` runs them:
 /// 0 = --flips --odt 5; 1 = --remesh 1 --flips --odt 10 --angles 35,110 (refine::unitMeshRecipe).

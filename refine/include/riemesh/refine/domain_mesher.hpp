@@ -11,7 +11,8 @@
 /// 2. Ruppert-style refinement on the canvas (delaunay_refinement.hpp) to the radius-edge bound
 ///    rho* (or min angle) and the size bound.
 /// 3. Optional geodesic Lloyd (geodesic_lloyd.hpp): corners and the protecting points of
-///    small angles stay, boundary points slide along their segment.
+///    small angles stay, boundary points slide along their segment. Coarse to fine: the first
+///    iterations (lloydCoarseShare) run on the steering canvas, the rest on Lloyd's own.
 ///    With Lloyd to follow, the refinement of step 2 only seeds it and measures triangles in
 ///    the mean of their corner tensors (smoother where the metric turns fast: a better start,
 ///    95.6% against 90.5% unit edges after Lloyd in the rotating-metric test).
