@@ -61,14 +61,29 @@ GradationStats gradeTensors(const std::vector<Point2>& pos, const std::vector<st
     if (pos.size() != t.size()) throw InputError("gradation: one tensor per point is needed");
     const double logBeta = std::log(o.beta);
     std::vector<char> changed(t.size(), 0);
+    // Gauss-Seidel sweeps over the edges, forward and backward in turn (a size constraint then
+    // travels across the whole mesh in one or two sweeps whatever the edge order), skipping an
+    // edge when neither end changed since it was last visited (it would change nothing). Times
+    // are visit counters: lastChange[v] when t[v] last changed, lastVisit[e] when e was.
+    std::vector<std::size_t> lastChange(t.size(), 0), lastVisit(edges.size(), 0);
+    std::size_t clock = 0;
     GradationStats s;
     s.stop = GradationStop::MaxSweeps;
     for (s.sweeps = 1; s.sweeps <= o.maxSweeps; ++s.sweeps) {
         bool any = false;
-        for (const auto& [a, b] : edges) {
-            const std::size_t ia = std::size_t(a), ib = std::size_t(b);
-            if (growInto(pos[ia], pos[ib], t[ia], t[ib], logBeta, o.relativeTolerance)) any = (changed[ib] = 1);
-            if (growInto(pos[ib], pos[ia], t[ib], t[ia], logBeta, o.relativeTolerance)) any = (changed[ia] = 1);
+        for (std::size_t k = 0; k < edges.size(); ++k) {
+            const std::size_t e = s.sweeps % 2 == 1 ? k : edges.size() - 1 - k;
+            const std::size_t ia = std::size_t(edges[e][0]), ib = std::size_t(edges[e][1]);
+            if (s.sweeps > 1 && std::max(lastChange[ia], lastChange[ib]) < lastVisit[e]) continue;
+            lastVisit[e] = ++clock;
+            if (growInto(pos[ia], pos[ib], t[ia], t[ib], logBeta, o.relativeTolerance)) {
+                any = (changed[ib] = 1);
+                lastChange[ib] = clock;
+            }
+            if (growInto(pos[ib], pos[ia], t[ib], t[ia], logBeta, o.relativeTolerance)) {
+                any = (changed[ia] = 1);
+                lastChange[ia] = clock;
+            }
         }
         if (!any) {
             s.stop = GradationStop::Converged;

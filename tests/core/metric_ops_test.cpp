@@ -101,6 +101,62 @@ TEST(MetricOps, GradationLeavesAGradedMetricAndBoundsEveryEdge) {
     EXPECT_THROW(gradeMetric(MeshMetric(mesh, wild), {.beta = 1}), InputError);
 }
 
+namespace {
+
+/// The plain gradation: every edge visited in every sweep, forward and backward in turn, until
+/// a sweep changes nothing (the same update and tolerance as gradeTensors).
+std::vector<Tensor2> gradedByFullSweeps(const std::vector<Point2>& pos, const std::vector<std::array<int, 2>>& edges,
+                                        std::vector<Tensor2> t, double beta, double tol) {
+    const auto grow = [&](std::size_t p, std::size_t q) {
+        const double eta = 1 + t[p].norm(pos[q] - pos[p]) * std::log(beta);
+        const Tensor2 n = intersectMetrics(t[q], t[p] * (1 / (eta * eta)));
+        const Tensor2 d = n - t[q];
+        const auto frob = [](const Tensor2& x) { return std::sqrt(x.m11 * x.m11 + 2 * x.m12 * x.m12 + x.m22 * x.m22); };
+        if (frob(d) <= tol * frob(t[q])) return false;
+        t[q] = n;
+        return true;
+    };
+    for (int sweep = 1;; ++sweep) {
+        bool any = false;
+        for (std::size_t k = 0; k < edges.size(); ++k) {
+            const auto& [a, b] = edges[sweep % 2 == 1 ? k : edges.size() - 1 - k];
+            any |= grow(std::size_t(a), std::size_t(b));
+            any |= grow(std::size_t(b), std::size_t(a));
+        }
+        if (!any) return t;
+    }
+}
+
+}  // namespace
+
+TEST(MetricOps, GradationSkipsOnlyEdgesThatCannotChangeAndSweepsBothWays) {
+    // Skipping the edges whose ends did not change since their last visit gives exactly the
+    // tensors of full sweeps.
+    const TriMesh mesh = squareMesh(15, 0.3);
+    std::mt19937 rng(11);
+    std::vector<Tensor2> wild;
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v) wild.push_back(randomTensor(rng));
+    const std::vector<std::array<int, 2>> edges = meshEdges(mesh);
+    std::vector<Tensor2> graded = wild;
+    const GradationStats s = gradeTensors(mesh.vertices, edges, graded, {.beta = 1.3});
+    EXPECT_EQ(s.stop, GradationStop::Converged);
+    EXPECT_EQ(graded, gradedByFullSweeps(mesh.vertices, edges, wild, 1.3, 1e-9));
+    // A fine size at the end of a chain whose edges run the other way reaches the start in the
+    // second (backward) sweep, not one edge per sweep.
+    std::vector<Point2> chain;
+    std::vector<std::array<int, 2>> links;
+    for (int i = 0; i < 200; ++i) {
+        chain.push_back({0.01 * i, 0});
+        if (i > 0) links.push_back({i - 1, i});
+    }
+    std::vector<Tensor2> sizes(chain.size(), Tensor2::isotropic(1));
+    sizes.back() = Tensor2::isotropic(1e6);
+    const GradationStats c = gradeTensors(chain, links, sizes, {.beta = 1.5, .maxSweeps = 4});
+    EXPECT_EQ(c.stop, GradationStop::Converged);
+    EXPECT_GT(sizes.front().m11, 1.0 + 1e-6);
+    expectGraded(chain, links, sizes, 1.5, 1e-6);
+}
+
 TEST(MetricOps, GradationOnAGrid) {
     GridGeometry geo{20, 15, {0, 0}, 0.1};
     Grid2<Tensor2> t(geo, Tensor2::isotropic(1));

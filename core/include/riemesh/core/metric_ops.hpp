@@ -27,7 +27,7 @@ enum class GradationStop { Converged, MaxSweeps };
 
 struct GradationOptions {
     double beta = 1.5;   ///< size growth bound: sizes grow by at most a factor (1 + l ln beta) over a metric length l
-    int maxSweeps = 50;  ///< sweeps over all edges (each in both directions)
+    int maxSweeps = 50;  ///< sweeps over the edges (each edge in both directions; forward and backward in turn)
     double relativeTolerance = 1e-9;  ///< a tensor counts as changed when an eigenvalue grows by more than this
 };
 
