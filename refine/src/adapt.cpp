@@ -5,6 +5,7 @@
 #include "riemesh/core/mesh_quality.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <string>
@@ -195,14 +196,17 @@ DomainMeshOptions adaptMeshRecipe() {
     return o;
 }
 
-AdaptResult adaptMesh(const core::TriMesh& mesh, const std::vector<double>& values,
-                      const std::vector<core::MeshMetric>& intersectWith, const AdaptOptions& o) {
-    AdaptResult r;
-    if (!(o.maxAnisotropy >= 1)) throw core::InputError("adapt: maxAnisotropy must be >= 1");
-    for (const core::MeshMetric& other : intersectWith)
-        if (other.tensors().size() != mesh.vertices.size())
-            throw core::InputError("adapt: a metric to intersect with has " + std::to_string(other.tensors().size()) +
-                                   " tensors for the mesh's " + std::to_string(mesh.vertices.size()) + " vertices");
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// The adaptation metric on `mesh` (r.metric) with its predictions and gradation figures: the
+/// Lp metric of the field, intersected and graded, rescaled while the prediction of the result
+/// (gradation and intersection make it finer) is off a vertex target by more than 0.5 %.
+void designMetric(const core::TriMesh& mesh, const std::vector<double>& values,
+                  const std::vector<core::MeshMetric>& intersectWith, const AdaptOptions& o, AdaptResult& r) {
     core::LpMetricOptions lp = o.metric;
     if (!std::isfinite(lp.hmax) && !mesh.vertices.empty()) {
         core::Point2 lo = mesh.vertices[0], hi = lo;
@@ -219,8 +223,6 @@ AdaptResult adaptMesh(const core::TriMesh& mesh, const std::vector<double>& valu
     const std::vector<std::array<int, 2>> edges =
         o.gradation > 0 ? core::meshEdges(mesh) : std::vector<std::array<int, 2>>{};
     std::vector<core::Tensor2> m;
-    // The Lp metric for a vertex target, intersected and graded; rescaled while the prediction of
-    // the result (gradation and intersection make it finer) is off the target by more than 0.5 %.
     const double target = lp.vertices;
     for (r.normalisationRounds = 1;; ++r.normalisationRounds) {
         m = core::lpMetric(der.hessian, area, lp);
@@ -246,13 +248,31 @@ AdaptResult adaptMesh(const core::TriMesh& mesh, const std::vector<double>& valu
     plain.attributeCount = 0;
     plain.attributes.clear();
     r.metric = core::MeshMetric(std::move(plain), std::move(m), "adaptation metric");
+}
+
+}  // namespace
+
+AdaptResult adaptMesh(const core::TriMesh& mesh, const std::vector<double>& values,
+                      const std::vector<core::MeshMetric>& intersectWith, const AdaptOptions& o) {
+    const Clock::time_point start = Clock::now();
+    AdaptResult r;
+    if (!(o.maxAnisotropy >= 1)) throw core::InputError("adapt: maxAnisotropy must be >= 1");
+    for (const core::MeshMetric& other : intersectWith)
+        if (other.tensors().size() != mesh.vertices.size())
+            throw core::InputError("adapt: a metric to intersect with has " + std::to_string(other.tensors().size()) +
+                                   " tensors for the mesh's " + std::to_string(mesh.vertices.size()) + " vertices");
+    designMetric(mesh, values, intersectWith, o, r);
+    r.seconds.metric = secondsSince(start);
+    Clock::time_point t0 = Clock::now();
     r.gridMetric = r.metric.toGrid(r.metric.canvasFor(o.canvasSpacing));
+    r.seconds.grid = secondsSince(t0);
+    t0 = Clock::now();
     if (o.method == AdaptMethod::Remesh) {
-        r.mesh = mesh;
-        r.mesh.attributeCount = 0;
-        r.mesh.attributes.clear();
+        r.mesh = r.metric.mesh();
         MeshOptimizationOptions steps = o.mesher.steps;
         if (!(steps.qualityTargetLength > 0)) steps.qualityTargetLength = 1;
+        if (steps.remeshLength > 0)
+            for (double level : o.coarseLevels) steps.coarseRemeshLengths.push_back(level * steps.remeshLength);
         r.remesh = optimizeMesh(r.mesh, &r.gridMetric, steps);
     } else {
         const core::Domain domain = splitSegments(boundaryDomain(mesh, o.boundaryTolerance), r.gridMetric,
@@ -261,10 +281,14 @@ AdaptResult adaptMesh(const core::TriMesh& mesh, const std::vector<double>& valu
         r.mesh = std::move(r.mesher.mesh);
         r.mesher.mesh = {};
     }
+    r.seconds.mesh = secondsSince(t0);
+    t0 = Clock::now();
     const core::QualityReport q = core::measureQuality(r.mesh, &r.gridMetric, {.targetLength = 1.0});
     r.unitEdgeShare = q.shareEdgesNearTarget;
     r.meanQuality = q.q.mean;
     r.minQuality = q.q.min;
+    r.seconds.quality = secondsSince(t0);
+    r.seconds.total = secondsSince(start);
     return r;
 }
 

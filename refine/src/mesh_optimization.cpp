@@ -34,6 +34,11 @@ void checkOptions(const MeshOptimizationOptions& o) {
         !(o.angles->minDeg >= 0 && o.angles->minDeg < 60 && o.angles->maxDeg > 60 && o.angles->maxDeg <= 180))
         throw core::InputError("angle bounds must be MIN in [0, 60) and MAX in (60, 180] degrees, got " +
                                std::to_string(o.angles->minDeg) + ", " + std::to_string(o.angles->maxDeg));
+    for (double l : o.coarseRemeshLengths)
+        if (!(l > 0) || !std::isfinite(l))
+            throw core::InputError("coarse remeshing lengths must be positive and finite, got " + std::to_string(l));
+    if (!o.coarseRemeshLengths.empty() && o.coarseRemeshRounds < 1)
+        throw core::InputError("coarse remeshing rounds must be >= 1, got " + std::to_string(o.coarseRemeshRounds));
     if (!(o.qualityTargetLength >= 0)) throw core::InputError("quality target length must be >= 0");
 }
 
@@ -53,6 +58,12 @@ void runSteps(HalfEdgeMesh& he, const core::MetricField* metric, const MeshOptim
             ro.targetLength = o.remeshLength;
             ro.maxIterations = o.remeshRounds;
             ro.topology = o.topology;
+            for (double coarse : o.coarseRemeshLengths) {
+                RemeshOptions c = ro;
+                c.targetLength = coarse;
+                c.maxIterations = o.coarseRemeshRounds;
+                r.coarseRemesh.push_back(Remesher(he, metric, c).run());
+            }
             r.remesh = Remesher(he, metric, ro).run();
         });
     if (o.flips)

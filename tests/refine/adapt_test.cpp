@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 using namespace riemesh;
 
@@ -148,4 +150,73 @@ TEST(Adapt, RemeshingTheInputMeshAlsoGivesTheTargetCountAndAUnitMesh) {
     EXPECT_GE(r.minQuality, 0.5);
     EXPECT_EQ(refine::parseAdaptMethod("remesh"), refine::AdaptMethod::Remesh);
     EXPECT_THROW(refine::parseAdaptMethod("mmg"), core::InputError);
+}
+
+namespace {
+
+/// The square mesh bent into the quarter annulus 0.5 <= r <= 1, 0 <= theta <= pi / 2 (x -> r,
+/// y -> theta): two of its sides are arcs, polylines of the input's boundary vertices.
+core::TriMesh quarterAnnulus(int n) {
+    core::TriMesh m = test::squareMesh(n);
+    for (core::Point2& p : m.vertices) {
+        const double r = 0.5 + 0.5 * p.x(), t = p.y() * M_PI / 2;
+        p = {r * std::cos(t), r * std::sin(t)};
+    }
+    return m;
+}
+
+/// The boundary edges of a mesh (edges of one triangle) as point pairs.
+std::vector<std::pair<core::Point2, core::Point2>> boundaryEdges(const core::TriMesh& m) {
+    std::map<std::pair<int, int>, int> count;
+    for (const auto& t : m.triangles)
+        for (int k = 0; k < 3; ++k) ++count[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
+    std::vector<std::pair<core::Point2, core::Point2>> out;
+    for (const auto& [e, c] : count)
+        if (c == 1) out.push_back({m.vertices[std::size_t(e.first)], m.vertices[std::size_t(e.second)]});
+    return out;
+}
+
+double distanceToPolyline(const core::Point2& p, const std::vector<std::pair<core::Point2, core::Point2>>& edges) {
+    double best = INFINITY;
+    for (const auto& [a, b] : edges) {
+        const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        best = std::min(best, (p - (a + t * (b - a))).norm());
+    }
+    return best;
+}
+
+}  // namespace
+
+TEST(Adapt, CoarseLevelsCoarsenFirstAndKeepTheBoundaryAndConformity) {
+    // A uniform mesh of a curved domain, and a field whose metric wants most vertices on a front:
+    // the first coarse level removes most of the input, the result is valid, its boundary
+    // vertices all lie on the input's boundary (arcs included) and the corners are kept.
+    const core::TriMesh mesh = quarterAnnulus(30);
+    std::vector<double> u;
+    for (const core::Point2& p : mesh.vertices) u.push_back(std::tanh(30 * (p.squaredNorm() - 0.5625)));
+    refine::AdaptOptions o;
+    o.metric.vertices = 600;
+    o.gradation = 1.5;
+    o.method = refine::AdaptMethod::Remesh;
+    const refine::AdaptResult r = refine::adaptMesh(mesh, u, {}, o);
+    ASSERT_TRUE(r.remesh.has_value());
+    ASSERT_EQ(r.remesh->coarseRemesh.size(), o.coarseLevels.size());
+    EXPECT_LT(r.remesh->coarseRemesh.front().rounds.front().triangles, mesh.triangles.size() / 4);
+    EXPECT_TRUE(r.remesh->checkAfter.ok());
+    EXPECT_NEAR(double(r.mesh.vertices.size()), 600, 60);
+    const auto input = boundaryEdges(mesh);
+    const auto output = boundaryEdges(r.mesh);
+    for (const auto& [a, b] : output) {
+        EXPECT_LT(distanceToPolyline(a, input), 1e-12);
+        EXPECT_LT(distanceToPolyline(b, input), 1e-12);
+    }
+    for (const core::Point2 corner :
+         {core::Point2(0.5, 0), core::Point2(1, 0), core::Point2(0, 1), core::Point2(0, 0.5)})
+        EXPECT_TRUE(std::any_of(r.mesh.vertices.begin(), r.mesh.vertices.end(),
+                                [&](const core::Point2& p) { return (p - corner).norm() < 1e-12; }));
+    // Bad coarse lengths are refused.
+    refine::MeshOptimizationOptions bad = o.mesher.steps;
+    bad.coarseRemeshLengths = {4, 0};
+    core::TriMesh copy = mesh;
+    EXPECT_THROW(refine::optimizeMesh(copy, &r.gridMetric, bad), core::InputError);
 }

@@ -27,6 +27,31 @@ struct AdaptArgs {
     std::vector<std::string> intersect;
 };
 
+/// With -v: the time of each part of the step and, for --method remesh, what each remeshing
+/// round did (on stderr).
+void reportParts(const refine::AdaptResult& r, const Context& ctx) {
+    Stage::report(ctx, "adapt: metric", r.seconds.metric);
+    writeLines(stderr, "riemesh: adapt: " + std::to_string(r.normalisationRounds) + " normalisation rounds, " +
+                           std::to_string(r.gradation.sweeps) + " gradation sweeps in the last\n");
+    Stage::report(ctx, "adapt: metric on the canvas", r.seconds.grid);
+    if (r.remesh) {
+        for (const refine::OptimizationStepRecord& s : r.remesh->steps)
+            Stage::report(ctx, std::string("adapt: ") + refine::toString(s.step), s.seconds);
+        const auto rounds = [&](const refine::RemeshResult& remesh, const char* level) {
+            for (const refine::RemeshRound& round : remesh.rounds)
+                writeLines(stderr, std::string("riemesh: adapt: remesh round (") + level +
+                                       "): " + std::to_string(round.splits) + " splits, " +
+                                       std::to_string(round.collapses) + " collapses, " + std::to_string(round.flips) +
+                                       " flips, " + std::to_string(round.triangles) + " triangles\n");
+        };
+        for (const refine::RemeshResult& coarse : r.remesh->coarseRemesh) rounds(coarse, "coarse level");
+        if (r.remesh->remesh) rounds(*r.remesh->remesh, "target");
+    } else {
+        Stage::report(ctx, "adapt: mesher", r.seconds.mesh);
+    }
+    Stage::report(ctx, "adapt: quality", r.seconds.quality);
+}
+
 void run(const AdaptArgs& a, const Context& ctx) {
     if (a.field.empty() == (a.attribute < 0)) throw UsageError("adapt: give exactly one of --field, --field-from-mesh");
     if (a.gradation != 0 && !(a.gradation > 1)) throw UsageError("adapt: --gradation must be > 1");
@@ -55,6 +80,7 @@ void run(const AdaptArgs& a, const Context& ctx) {
         Stage s(ctx, "adapt");
         r = refine::adaptMesh(mesh, u, others, o);
     }
+    if (ctx.verbose) reportParts(r, ctx);
     {
         Stage s(ctx, "write");
         OutputSet out;

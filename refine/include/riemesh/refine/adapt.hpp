@@ -57,6 +57,20 @@ struct AdaptOptions {
     /// Mesher (the default) or Remesh: no canvas refinement, so much faster on large meshes
     /// (the steps alone; the input's boundary vertices slide along it and collapse away).
     AdaptMethod method = AdaptMethod::Mesher;
+    /// Remesh: the coarse remeshing lengths, in units of the steps' remeshing length
+    /// (MeshOptimizationOptions::coarseRemeshLengths; empty = straight to it). From a uniform
+    /// 100,000-vertex mesh and a metric concentrated on a front, remeshing at 8, 4 and 2 first
+    /// (2 rounds each) leaves about a third less to split and collapse at the target.
+    std::vector<double> coarseLevels = {8, 4, 2};
+};
+
+/// Wall-clock seconds of the parts of an adaptation step.
+struct AdaptSeconds {
+    double metric = 0;   ///< recovered Hessian, Lp metric, intersection, gradation, normalisation rounds
+    double grid = 0;     ///< sampling the metric on the canvas (MeshMetric::toGrid)
+    double mesh = 0;     ///< the mesher or the optimisation steps (Remesh: with the coarse levels)
+    double quality = 0;  ///< the figures of the result in the metric
+    double total = 0;
 };
 
 struct AdaptResult {
@@ -76,6 +90,7 @@ struct AdaptResult {
     double unitEdgeShare = 0;                      ///< share of edges of metric length in [1/sqrt 2, sqrt 2]
     double meanQuality = 0;                        ///< mean q of the triangles in the metric
     double minQuality = 0;
+    AdaptSeconds seconds;
 };
 
 /// The domain a mesh covers: its boundary loops as segments (markers from the mesh's

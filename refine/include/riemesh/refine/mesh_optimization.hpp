@@ -51,7 +51,14 @@ const char* toString(OptimizationStep step);
 struct MeshOptimizationOptions {
     double remeshLength = 0;  ///< remeshing target edge length L, metric length units (0 = no remeshing)
     int remeshRounds = 10;    ///< rounds of remeshing (>= 1)
-    bool flips = false;       ///< valence flips, then metric Delaunay flips
+    /// With remeshing: target lengths (metric units, > 0, coarsest first) remeshed to first, for
+    /// coarseRemeshRounds rounds each, on the same mesh (boundary vertices keep sliding on the
+    /// input's curves). A multilevel start: from a mesh far from the target (say a uniform mesh
+    /// for a strongly graded metric) the work of reaching remeshLength is then a few rounds on
+    /// ever larger but well-shaped meshes instead of splits and collapses of the whole input.
+    std::vector<double> coarseRemeshLengths;
+    int coarseRemeshRounds = 2;                        ///< rounds at each coarse length (>= 1)
+    bool flips = false;                                ///< valence flips, then metric Delaunay flips
     SmoothingMethod smoothing = SmoothingMethod::Odt;  ///< energy of the smoothing step
     int smoothingSweeps = 0;                           ///< smoothing sweeps (0 = no smoothing)
     std::optional<AngleRange> angles;                  ///< angle repair bounds (none = no repair)
@@ -76,6 +83,7 @@ struct OptimizationStepRecord {
 
 struct MeshOptimizationResult {
     std::vector<OptimizationStepRecord> steps;  ///< the steps run, in order
+    std::vector<RemeshResult> coarseRemesh;     ///< one per MeshOptimizationOptions::coarseRemeshLengths
     std::optional<RemeshResult> remesh;         ///< figures of each step that ran
     std::optional<FlipResult> valenceFlips, delaunayFlips;
     std::optional<SmoothingResult> smoothing;
