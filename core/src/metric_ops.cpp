@@ -413,6 +413,31 @@ double metricComplexity(const MeshMetric& metric) {
     return c;
 }
 
+std::vector<std::array<int, 2>> boundaryEdges(const TriMesh& mesh) {
+    std::vector<std::array<int, 2>> directed;
+    directed.reserve(3 * mesh.triangles.size());
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) directed.push_back({t[k], t[(k + 1) % 3]});
+    std::sort(directed.begin(), directed.end());
+    std::vector<std::array<int, 2>> out;
+    for (const auto& [a, b] : directed)
+        if (!std::binary_search(directed.begin(), directed.end(), std::array{b, a})) out.push_back({a, b});
+    return out;
+}
+
+double predictedVertices(const TriMesh& mesh, const std::vector<Tensor2>& tensors) {
+    if (tensors.size() != mesh.vertices.size())
+        throw InputError("predicted vertices: " + std::to_string(tensors.size()) + " tensors for " +
+                         std::to_string(mesh.vertices.size()) + " vertices");
+    const std::vector<double> area = vertexAreas(mesh);
+    double c = 0, b = 0;
+    for (std::size_t v = 0; v < area.size(); ++v) c += area[v] * std::sqrt(tensors[v].det());
+    for (const auto& [p, q] : boundaryEdges(mesh))
+        b += ((tensors[std::size_t(p)] + tensors[std::size_t(q)]) * 0.5)
+                 .norm(mesh.vertices[std::size_t(q)] - mesh.vertices[std::size_t(p)]);
+    return 2 * c / std::sqrt(3.0) + b / 2;
+}
+
 double metricComplexity(const MetricField& metric) {
     const std::vector<double> a = nodeAreas(metric.geometry());
     double c = 0;

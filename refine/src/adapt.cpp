@@ -57,38 +57,13 @@ std::vector<std::size_t> simplifiedLoop(const core::TriMesh& mesh, const Boundar
     return kept;
 }
 
-/// Directed edges whose reverse is not in the mesh: the boundary, with the mesh on the left.
-std::vector<std::pair<int, int>> boundaryEdges(const core::TriMesh& mesh) {
-    std::vector<std::pair<int, int>> directed;
-    directed.reserve(3 * mesh.triangles.size());
-    for (const auto& t : mesh.triangles)
-        for (int k = 0; k < 3; ++k) directed.push_back({t[k], t[(k + 1) % 3]});
-    std::sort(directed.begin(), directed.end());
-    std::vector<std::pair<int, int>> out;
-    for (const auto& [a, b] : directed)
-        if (!std::binary_search(directed.begin(), directed.end(), std::pair(b, a))) out.push_back({a, b});
-    return out;
-}
-
-/// Vertices a unit mesh of `metric` has: 2 C / sqrt(3) + B / 2, C the complexity and B the
-/// metric length of the mesh's boundary (edges measured in the mean of their end tensors).
-double predictedVertices(const core::TriMesh& mesh, const std::vector<core::Tensor2>& metric,
-                         const std::vector<double>& area, const std::vector<std::pair<int, int>>& boundary) {
-    double c = 0, b = 0;
-    for (std::size_t v = 0; v < area.size(); ++v) c += area[v] * std::sqrt(metric[v].det());
-    for (const auto& [p, q] : boundary)
-        b += ((metric[std::size_t(p)] + metric[std::size_t(q)]) * 0.5)
-                 .norm(mesh.vertices[std::size_t(q)] - mesh.vertices[std::size_t(p)]);
-    return 2 * c / std::sqrt(3.0) + b / 2;
-}
-
 }  // namespace
 
 core::Domain boundaryDomain(const core::TriMesh& mesh, double tolerance) {
     std::map<std::pair<int, int>, int> markers;
     for (const core::ConstrainedEdge& e : mesh.edges) markers[{std::min(e.a, e.b), std::max(e.a, e.b)}] = e.marker;
     std::map<int, int> next;
-    for (const auto& [a, b] : boundaryEdges(mesh)) next[a] = b;
+    for (const auto& [a, b] : core::boundaryEdges(mesh)) next[a] = b;
     if (next.empty()) throw core::InputError("adapt: the mesh has no boundary");
     core::Point2 lo = mesh.vertices[std::size_t(next.begin()->first)], hi = lo;
     for (const auto& [v, unused] : next) {
@@ -219,7 +194,6 @@ void designMetric(const core::TriMesh& mesh, const std::vector<double>& values,
     lp.maxAnisotropy = std::min(lp.maxAnisotropy, o.maxAnisotropy);
     const core::RecoveredDerivatives der = core::recoverDerivatives(mesh, values);
     const std::vector<double> area = core::vertexAreas(mesh);
-    const std::vector<std::pair<int, int>> boundary = boundaryEdges(mesh);
     const std::vector<std::array<int, 2>> edges =
         o.gradation > 0 ? core::meshEdges(mesh) : std::vector<std::array<int, 2>>{};
     std::vector<core::Tensor2> m;
@@ -229,7 +203,7 @@ void designMetric(const core::TriMesh& mesh, const std::vector<double>& values,
         for (const core::MeshMetric& other : intersectWith)
             for (std::size_t v = 0; v < m.size(); ++v) m[v] = core::intersectMetrics(m[v], other.vertex(v));
         if (o.gradation > 0) r.gradation = core::gradeTensors(mesh.vertices, edges, m, {.beta = o.gradation});
-        r.predictedVertices = predictedVertices(mesh, m, area, boundary);
+        r.predictedVertices = core::predictedVertices(mesh, m);
         if (!o.normaliseResult || lp.error > 0 || r.normalisationRounds >= o.maxNormalisationRounds ||
             std::abs(r.predictedVertices / target - 1) < 0.005)
             break;

@@ -332,3 +332,16 @@ TEST(MetricOps, LpMetricForATargetErrorReachesItAndTheErrorFallsLikeOneOverN) {
     const MeshMetric coarse = lpMetric(mesh, values, {.hmax = 0.01, .error = 10});
     EXPECT_NEAR(coarse.vertex(3).eigen().l1, 1e4, 1e-6);
 }
+
+TEST(MetricOps, PredictedVerticesCountTheInsideAndTheBoundary) {
+    // Sizes h = 0.1 on the unit square: C = 100 and the boundary is 40 long in the metric.
+    const TriMesh mesh = squareMesh(6, 0.3);
+    const std::vector<Tensor2> t(mesh.vertices.size(), Tensor2::isotropic(10));
+    EXPECT_NEAR(predictedVertices(mesh, t), 200 / std::sqrt(3.0) + 20, 1e-9);
+    const std::vector<std::array<int, 2>> b = boundaryEdges(mesh);
+    ASSERT_EQ(b.size(), 24u);
+    const Point2 centre(0.5, 0.5);
+    for (const auto& [p, q] : b)
+        EXPECT_GT(orient2d(mesh.vertices[std::size_t(p)], mesh.vertices[std::size_t(q)], centre), 0);
+    EXPECT_THROW(predictedVertices(mesh, {Tensor2::isotropic(1)}), InputError);
+}

@@ -166,7 +166,7 @@ core::TriMesh quarterAnnulus(int n) {
 }
 
 /// The boundary edges of a mesh (edges of one triangle) as point pairs.
-std::vector<std::pair<core::Point2, core::Point2>> boundaryEdges(const core::TriMesh& m) {
+std::vector<std::pair<core::Point2, core::Point2>> boundarySegments(const core::TriMesh& m) {
     std::map<std::pair<int, int>, int> count;
     for (const auto& t : m.triangles)
         for (int k = 0; k < 3; ++k) ++count[{std::min(t[k], t[(k + 1) % 3]), std::max(t[k], t[(k + 1) % 3])}];
@@ -204,8 +204,8 @@ TEST(Adapt, CoarseLevelsCoarsenFirstAndKeepTheBoundaryAndConformity) {
     EXPECT_LT(r.remesh->coarseRemesh.front().rounds.front().triangles, mesh.triangles.size() / 4);
     EXPECT_TRUE(r.remesh->checkAfter.ok());
     EXPECT_NEAR(double(r.mesh.vertices.size()), 600, 60);
-    const auto input = boundaryEdges(mesh);
-    const auto output = boundaryEdges(r.mesh);
+    const auto input = boundarySegments(mesh);
+    const auto output = boundarySegments(r.mesh);
     for (const auto& [a, b] : output) {
         EXPECT_LT(distanceToPolyline(a, input), 1e-12);
         EXPECT_LT(distanceToPolyline(b, input), 1e-12);

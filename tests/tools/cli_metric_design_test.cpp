@@ -34,10 +34,15 @@ TEST(CliMetricDesign, LpMetricOfAFieldThenIntersectionAndGradation) {
     const std::string mesh = writeFieldMesh(dir);
     auto r = runCli("metric " + mesh + " --field-from-mesh 0 -n 500 -o " + dir + "/m.sol");
     ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_NE(r.out.find("predicted 500 vertices"), std::string::npos) << r.out;
     const core::MeshMetric m = core::readMeshMetric(dir + "/m.sol", mesh);
-    // A quadratic: |H| = diag(2, 20) everywhere, so M = c diag(2, 20) with sqrt(det M) = 500 sqrt(3) / 2.
+    // A quadratic: |H| = diag(2, 20) everywhere, so M = c diag(2, 20) with sqrt(det M) = 500 sqrt(3) / 2;
+    // the unit square's boundary is 2 (sqrt(2 c) + sqrt(20 c)) long in it, half as many vertices.
     const double c = 500 * std::sqrt(3.0) / 2 / std::sqrt(40.0);
+    const long boundary = std::lround(std::sqrt(2 * c) + std::sqrt(20 * c));
+    EXPECT_NE(r.out.find("predicted " + std::to_string(500 + boundary) + " vertices: 2 C / sqrt(3) = 500, boundary " +
+                         std::to_string(boundary) + ")"),
+              std::string::npos)
+        << r.out;
     for (const auto& t : m.tensors()) {
         EXPECT_NEAR(t.m11, 2 * c, 1e-6 * c);
         EXPECT_NEAR(t.m12, 0, 1e-6 * c);

@@ -133,8 +133,11 @@ void runMeshDesign(const std::string& meshPath, const std::string& output, doubl
         out.commit();
     }
     const double c = core::metricComplexity(m);
-    std::printf("%s: %s metric on %zu vertices, complexity %.1f (predicted %.0f vertices)", meshPath.c_str(),
-                a.implied ? "implied" : "Lp", mesh.vertices.size(), c, 2 * c / std::sqrt(3.0));
+    const double inside = 2 * c / std::sqrt(3.0), predicted = core::predictedVertices(m.mesh(), m.tensors());
+    std::printf(
+        "%s: %s metric on %zu vertices, complexity %.1f (predicted %.0f vertices: 2 C / sqrt(3) = %.0f, "
+        "boundary %.0f)",
+        meshPath.c_str(), a.implied ? "implied" : "Lp", mesh.vertices.size(), c, predicted, inside, predicted - inside);
     if (a.gradation > 0)
         std::printf(", gradation %.3g: %zu tensors finer, %d sweeps", a.gradation, gs.changedTensors, gs.sweeps);
     std::printf(" -> %s\n", output.c_str());

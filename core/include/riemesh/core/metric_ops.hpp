@@ -117,6 +117,13 @@ MetricField lpMetric(const Grid2<double>& field, const LpMetricOptions& options 
 /// Complexity C = integral of sqrt(det M) (P1 vertex areas on a mesh, node cells on a grid).
 double metricComplexity(const MeshMetric& metric);
 double metricComplexity(const MetricField& metric);
+/// Directed edges whose reverse is not in the mesh: its boundary, with the mesh on the left.
+std::vector<std::array<int, 2>> boundaryEdges(const TriMesh& mesh);
+/// Vertices a unit mesh of the metric `tensors` (one per vertex of `mesh`) has: 2 C / sqrt(3) +
+/// B / 2, C the complexity and B the metric length of the mesh's boundary (each edge measured in
+/// the mean of its end tensors). A unit mesh has about 4 C / sqrt(3) triangles and B boundary
+/// vertices, and V = T / 2 + B / 2 + 1.
+double predictedVertices(const TriMesh& mesh, const std::vector<Tensor2>& tensors);
 /// Area of each vertex: a third of the area of every triangle around it.
 std::vector<double> vertexAreas(const TriMesh& mesh);
 
