@@ -61,14 +61,29 @@ GradationStats gradeTensors(const std::vector<Point2>& pos, const std::vector<st
     if (pos.size() != t.size()) throw InputError("gradation: one tensor per point is needed");
     const double logBeta = std::log(o.beta);
     std::vector<char> changed(t.size(), 0);
+    // Gauss-Seidel sweeps over the edges, forward and backward in turn (a size constraint then
+    // travels across the whole mesh in one or two sweeps whatever the edge order), skipping an
+    // edge when neither end changed since it was last visited (it would change nothing). Times
+    // are visit counters: lastChange[v] when t[v] last changed, lastVisit[e] when e was.
+    std::vector<std::size_t> lastChange(t.size(), 0), lastVisit(edges.size(), 0);
+    std::size_t clock = 0;
     GradationStats s;
     s.stop = GradationStop::MaxSweeps;
     for (s.sweeps = 1; s.sweeps <= o.maxSweeps; ++s.sweeps) {
         bool any = false;
-        for (const auto& [a, b] : edges) {
-            const std::size_t ia = std::size_t(a), ib = std::size_t(b);
-            if (growInto(pos[ia], pos[ib], t[ia], t[ib], logBeta, o.relativeTolerance)) any = (changed[ib] = 1);
-            if (growInto(pos[ib], pos[ia], t[ib], t[ia], logBeta, o.relativeTolerance)) any = (changed[ia] = 1);
+        for (std::size_t k = 0; k < edges.size(); ++k) {
+            const std::size_t e = s.sweeps % 2 == 1 ? k : edges.size() - 1 - k;
+            const std::size_t ia = std::size_t(edges[e][0]), ib = std::size_t(edges[e][1]);
+            if (s.sweeps > 1 && std::max(lastChange[ia], lastChange[ib]) < lastVisit[e]) continue;
+            lastVisit[e] = ++clock;
+            if (growInto(pos[ia], pos[ib], t[ia], t[ib], logBeta, o.relativeTolerance)) {
+                any = (changed[ib] = 1);
+                lastChange[ib] = clock;
+            }
+            if (growInto(pos[ib], pos[ia], t[ib], t[ia], logBeta, o.relativeTolerance)) {
+                any = (changed[ia] = 1);
+                lastChange[ia] = clock;
+            }
         }
         if (!any) {
             s.stop = GradationStop::Converged;
@@ -396,6 +411,31 @@ double metricComplexity(const MeshMetric& metric) {
     double c = 0;
     for (std::size_t v = 0; v < a.size(); ++v) c += a[v] * std::sqrt(metric.vertex(v).det());
     return c;
+}
+
+std::vector<std::array<int, 2>> boundaryEdges(const TriMesh& mesh) {
+    std::vector<std::array<int, 2>> directed;
+    directed.reserve(3 * mesh.triangles.size());
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) directed.push_back({t[k], t[(k + 1) % 3]});
+    std::sort(directed.begin(), directed.end());
+    std::vector<std::array<int, 2>> out;
+    for (const auto& [a, b] : directed)
+        if (!std::binary_search(directed.begin(), directed.end(), std::array{b, a})) out.push_back({a, b});
+    return out;
+}
+
+double predictedVertices(const TriMesh& mesh, const std::vector<Tensor2>& tensors) {
+    if (tensors.size() != mesh.vertices.size())
+        throw InputError("predicted vertices: " + std::to_string(tensors.size()) + " tensors for " +
+                         std::to_string(mesh.vertices.size()) + " vertices");
+    const std::vector<double> area = vertexAreas(mesh);
+    double c = 0, b = 0;
+    for (std::size_t v = 0; v < area.size(); ++v) c += area[v] * std::sqrt(tensors[v].det());
+    for (const auto& [p, q] : boundaryEdges(mesh))
+        b += ((tensors[std::size_t(p)] + tensors[std::size_t(q)]) * 0.5)
+                 .norm(mesh.vertices[std::size_t(q)] - mesh.vertices[std::size_t(p)]);
+    return 2 * c / std::sqrt(3.0) + b / 2;
 }
 
 double metricComplexity(const MetricField& metric) {

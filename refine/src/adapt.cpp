@@ -5,6 +5,7 @@
 #include "riemesh/core/mesh_quality.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <string>
@@ -56,38 +57,13 @@ std::vector<std::size_t> simplifiedLoop(const core::TriMesh& mesh, const Boundar
     return kept;
 }
 
-/// Directed edges whose reverse is not in the mesh: the boundary, with the mesh on the left.
-std::vector<std::pair<int, int>> boundaryEdges(const core::TriMesh& mesh) {
-    std::vector<std::pair<int, int>> directed;
-    directed.reserve(3 * mesh.triangles.size());
-    for (const auto& t : mesh.triangles)
-        for (int k = 0; k < 3; ++k) directed.push_back({t[k], t[(k + 1) % 3]});
-    std::sort(directed.begin(), directed.end());
-    std::vector<std::pair<int, int>> out;
-    for (const auto& [a, b] : directed)
-        if (!std::binary_search(directed.begin(), directed.end(), std::pair(b, a))) out.push_back({a, b});
-    return out;
-}
-
-/// Vertices a unit mesh of `metric` has: 2 C / sqrt(3) + B / 2, C the complexity and B the
-/// metric length of the mesh's boundary (edges measured in the mean of their end tensors).
-double predictedVertices(const core::TriMesh& mesh, const std::vector<core::Tensor2>& metric,
-                         const std::vector<double>& area, const std::vector<std::pair<int, int>>& boundary) {
-    double c = 0, b = 0;
-    for (std::size_t v = 0; v < area.size(); ++v) c += area[v] * std::sqrt(metric[v].det());
-    for (const auto& [p, q] : boundary)
-        b += ((metric[std::size_t(p)] + metric[std::size_t(q)]) * 0.5)
-                 .norm(mesh.vertices[std::size_t(q)] - mesh.vertices[std::size_t(p)]);
-    return 2 * c / std::sqrt(3.0) + b / 2;
-}
-
 }  // namespace
 
 core::Domain boundaryDomain(const core::TriMesh& mesh, double tolerance) {
     std::map<std::pair<int, int>, int> markers;
     for (const core::ConstrainedEdge& e : mesh.edges) markers[{std::min(e.a, e.b), std::max(e.a, e.b)}] = e.marker;
     std::map<int, int> next;
-    for (const auto& [a, b] : boundaryEdges(mesh)) next[a] = b;
+    for (const auto& [a, b] : core::boundaryEdges(mesh)) next[a] = b;
     if (next.empty()) throw core::InputError("adapt: the mesh has no boundary");
     core::Point2 lo = mesh.vertices[std::size_t(next.begin()->first)], hi = lo;
     for (const auto& [v, unused] : next) {
@@ -195,14 +171,17 @@ DomainMeshOptions adaptMeshRecipe() {
     return o;
 }
 
-AdaptResult adaptMesh(const core::TriMesh& mesh, const std::vector<double>& values,
-                      const std::vector<core::MeshMetric>& intersectWith, const AdaptOptions& o) {
-    AdaptResult r;
-    if (!(o.maxAnisotropy >= 1)) throw core::InputError("adapt: maxAnisotropy must be >= 1");
-    for (const core::MeshMetric& other : intersectWith)
-        if (other.tensors().size() != mesh.vertices.size())
-            throw core::InputError("adapt: a metric to intersect with has " + std::to_string(other.tensors().size()) +
-                                   " tensors for the mesh's " + std::to_string(mesh.vertices.size()) + " vertices");
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// The adaptation metric on `mesh` (r.metric) with its predictions and gradation figures: the
+/// Lp metric of the field, intersected and graded, rescaled while the prediction of the result
+/// (gradation and intersection make it finer) is off a vertex target by more than 0.5 %.
+void designMetric(const core::TriMesh& mesh, const std::vector<double>& values,
+                  const std::vector<core::MeshMetric>& intersectWith, const AdaptOptions& o, AdaptResult& r) {
     core::LpMetricOptions lp = o.metric;
     if (!std::isfinite(lp.hmax) && !mesh.vertices.empty()) {
         core::Point2 lo = mesh.vertices[0], hi = lo;
@@ -215,19 +194,16 @@ AdaptResult adaptMesh(const core::TriMesh& mesh, const std::vector<double>& valu
     lp.maxAnisotropy = std::min(lp.maxAnisotropy, o.maxAnisotropy);
     const core::RecoveredDerivatives der = core::recoverDerivatives(mesh, values);
     const std::vector<double> area = core::vertexAreas(mesh);
-    const std::vector<std::pair<int, int>> boundary = boundaryEdges(mesh);
     const std::vector<std::array<int, 2>> edges =
         o.gradation > 0 ? core::meshEdges(mesh) : std::vector<std::array<int, 2>>{};
     std::vector<core::Tensor2> m;
-    // The Lp metric for a vertex target, intersected and graded; rescaled while the prediction of
-    // the result (gradation and intersection make it finer) is off the target by more than 0.5 %.
     const double target = lp.vertices;
     for (r.normalisationRounds = 1;; ++r.normalisationRounds) {
         m = core::lpMetric(der.hessian, area, lp);
         for (const core::MeshMetric& other : intersectWith)
             for (std::size_t v = 0; v < m.size(); ++v) m[v] = core::intersectMetrics(m[v], other.vertex(v));
         if (o.gradation > 0) r.gradation = core::gradeTensors(mesh.vertices, edges, m, {.beta = o.gradation});
-        r.predictedVertices = predictedVertices(mesh, m, area, boundary);
+        r.predictedVertices = core::predictedVertices(mesh, m);
         if (!o.normaliseResult || lp.error > 0 || r.normalisationRounds >= o.maxNormalisationRounds ||
             std::abs(r.predictedVertices / target - 1) < 0.005)
             break;
@@ -246,13 +222,31 @@ AdaptResult adaptMesh(const core::TriMesh& mesh, const std::vector<double>& valu
     plain.attributeCount = 0;
     plain.attributes.clear();
     r.metric = core::MeshMetric(std::move(plain), std::move(m), "adaptation metric");
+}
+
+}  // namespace
+
+AdaptResult adaptMesh(const core::TriMesh& mesh, const std::vector<double>& values,
+                      const std::vector<core::MeshMetric>& intersectWith, const AdaptOptions& o) {
+    const Clock::time_point start = Clock::now();
+    AdaptResult r;
+    if (!(o.maxAnisotropy >= 1)) throw core::InputError("adapt: maxAnisotropy must be >= 1");
+    for (const core::MeshMetric& other : intersectWith)
+        if (other.tensors().size() != mesh.vertices.size())
+            throw core::InputError("adapt: a metric to intersect with has " + std::to_string(other.tensors().size()) +
+                                   " tensors for the mesh's " + std::to_string(mesh.vertices.size()) + " vertices");
+    designMetric(mesh, values, intersectWith, o, r);
+    r.seconds.metric = secondsSince(start);
+    Clock::time_point t0 = Clock::now();
     r.gridMetric = r.metric.toGrid(r.metric.canvasFor(o.canvasSpacing));
+    r.seconds.grid = secondsSince(t0);
+    t0 = Clock::now();
     if (o.method == AdaptMethod::Remesh) {
-        r.mesh = mesh;
-        r.mesh.attributeCount = 0;
-        r.mesh.attributes.clear();
+        r.mesh = r.metric.mesh();
         MeshOptimizationOptions steps = o.mesher.steps;
         if (!(steps.qualityTargetLength > 0)) steps.qualityTargetLength = 1;
+        if (steps.remeshLength > 0)
+            for (double level : o.coarseLevels) steps.coarseRemeshLengths.push_back(level * steps.remeshLength);
         r.remesh = optimizeMesh(r.mesh, &r.gridMetric, steps);
     } else {
         const core::Domain domain = splitSegments(boundaryDomain(mesh, o.boundaryTolerance), r.gridMetric,
@@ -261,10 +255,14 @@ AdaptResult adaptMesh(const core::TriMesh& mesh, const std::vector<double>& valu
         r.mesh = std::move(r.mesher.mesh);
         r.mesher.mesh = {};
     }
+    r.seconds.mesh = secondsSince(t0);
+    t0 = Clock::now();
     const core::QualityReport q = core::measureQuality(r.mesh, &r.gridMetric, {.targetLength = 1.0});
     r.unitEdgeShare = q.shareEdgesNearTarget;
     r.meanQuality = q.q.mean;
     r.minQuality = q.q.min;
+    r.seconds.quality = secondsSince(t0);
+    r.seconds.total = secondsSince(start);
     return r;
 }
 
