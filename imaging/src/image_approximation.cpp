@@ -38,20 +38,6 @@ void validate(const ImageValues& image, const ImageApproximationOptions& o) {
     if (o.flipRounds < 0) throw core::InputError("image approximation: flipRounds must be >= 0");
 }
 
-/// The metric every s-th pixel (same tensors, spacing s).
-core::MetricField subsample(const core::MetricField& m, int s) {
-    if (s == 1) return m;
-    const core::GridGeometry& g = m.geometry();
-    core::GridGeometry c;
-    c.width = (g.width - 1) / s + 1;
-    c.height = (g.height - 1) / s + 1;
-    c.spacing = double(s);
-    core::Grid2<core::Tensor2> t(c);
-    for (int r = 0; r < c.height; ++r)
-        for (int col = 0; col < c.width; ++col) t(r, col) = m.node(r * s, col * s);
-    return core::MetricField(std::move(t));
-}
-
 /// Farthest point samples: the exact boundary points first, then the FPS points.
 std::vector<core::Point2> samplePoints(const core::MetricField& metric, const std::vector<core::Point2>& boundary,
                                        std::size_t total, int spacing) {
@@ -118,11 +104,17 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
 
     report(o, "metric");
     auto t = Clock::now();
+    const int s = samplingSpacing(image, sampled, o.samplingSpacingPx);
     ImageMetricOptions mo = o.metric;
     mo.budget.vertices = double(sampled);
     mo.threads = r.threads;
+    mo.nodeSpacingPx = s;  // the sampling grid: the tensors only where the sampling reads them
     ImageMetricResult metric = imageMetric(image, mo);
     r.meanAnisotropy = metric.meanAnisotropy;
+    if (o.keepMetric) {
+        mo.nodeSpacingPx = 1;
+        r.metric = imageMetric(image, mo).metric;
+    }
     r.timings.metric = since(t);
 
     report(o, "sampling");
@@ -131,12 +123,8 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     std::vector<core::Point2> boundary = rectangleBoundaryPoints(image.width, image.height, spacing);
     if (boundary.size() * 2 > sampled)
         boundary = rectangleBoundaryPoints(image.width, image.height, 1e18);  // corners only
-    const int s = samplingSpacing(image, sampled, o.samplingSpacingPx);
-    const std::vector<core::Point2> points = samplePoints(subsample(metric.metric, s), boundary, sampled, s);
-    if (o.keepMetric)
-        r.metric = std::move(metric.metric);
-    else
-        metric.metric = core::MetricField();  // one tensor per pixel: not held through the improvement
+    const std::vector<core::Point2> points = samplePoints(metric.metric, boundary, sampled, s);
+    metric.metric = core::MetricField();  // not held through the improvement
     r.timings.sampling = since(t);
 
     report(o, "triangulation");

@@ -55,13 +55,6 @@ cv::Mat derivative(const cv::Mat& m, int dx, int dy) {
     return out;
 }
 
-/// The channels as CV_32F images (the 8-bit scale needs no more: the separable filters run on floats).
-std::vector<cv::Mat> channels32(const ImageValues& image) {
-    std::vector<cv::Mat> out;
-    for (int k = 0; k < image.channels; ++k) out.push_back(channelOf(image, k));
-    return out;
-}
-
 /// The channels as CV_64F images (second derivatives need the precision).
 std::vector<cv::Mat> channels64(const ImageValues& image) {
     std::vector<cv::Mat> out;
@@ -73,22 +66,32 @@ std::vector<cv::Mat> channels64(const ImageValues& image) {
     return out;
 }
 
-core::GridGeometry pixelGrid(const ImageValues& image) {
+/// The metric's grid: every s-th pixel, (w - 1) / s + 1 by (h - 1) / s + 1 nodes, spacing s.
+core::GridGeometry nodeGrid(const ImageValues& image, int s) {
     core::GridGeometry g;
-    g.width = image.width;
-    g.height = image.height;
+    g.width = (image.width - 1) / s + 1;
+    g.height = (image.height - 1) / s + 1;
+    g.spacing = double(s);
     return g;
 }
 
-/// Isotropic metric w^2 Id from a CV_64F cost image.
-core::MetricField fromCost(const ImageValues& image, const cv::Mat& cost) {
-    core::Grid2<Tensor2> t(pixelGrid(image));
-    for (int r = 0; r < image.height; ++r)
-        for (int c = 0; c < image.width; ++c) t(r, c) = Tensor2::isotropic(cost.at<double>(r, c));
+/// Fills t(r, c) = f(pixel row r * s, pixel column c * s) over the node grid, by fixed row chunks.
+template <class F>
+void fillNodes(core::Grid2<Tensor2>& t, int s, int threads, F&& f) {
+    detail::parallelChunks(std::size_t(t.height()), 8, threads, [&](std::size_t, std::size_t r0, std::size_t r1) {
+        for (int r = int(r0); r < int(r1); ++r)
+            for (int c = 0; c < t.width(); ++c) t(r, c) = f(r * s, c * s);
+    });
+}
+
+/// Isotropic metric w^2 Id from a CV_64F cost image, on every s-th pixel.
+core::MetricField fromCost(const ImageValues& image, const cv::Mat& cost, int s, int threads) {
+    core::Grid2<Tensor2> t(nodeGrid(image, s));
+    fillNodes(t, s, threads, [&](int r, int c) { return Tensor2::isotropic(cost.at<double>(r, c)); });
     return core::MetricField(std::move(t));
 }
 
-core::MetricField gradientMetric(const ImageValues& image, const GradientMetricOptions& o) {
+core::MetricField gradientMetric(const ImageValues& image, const GradientMetricOptions& o, int s, int threads) {
     requireNonNegative(o.sigmaPx, "gradient sigmaPx");
     requirePositive(o.epsilon, "gradient epsilon");
     cv::Mat g2 = cv::Mat::zeros(image.height, image.width, CV_64F);
@@ -100,115 +103,170 @@ core::MetricField gradientMetric(const ImageValues& image, const GradientMetricO
     cv::Mat cost;
     cv::sqrt(g2, cost);
     cost += o.epsilon;
-    return fromCost(image, cost);
+    return fromCost(image, cost, s, threads);
 }
 
-/// Rows per chunk of the per-pixel loops (fixed, so that results do not depend on the thread count).
-constexpr std::size_t kRowChunk = 16;
-/// Nodes per chunk of the budget's sums.
+/// Nodes per chunk of the budget's sums (fixed, so that results do not depend on the thread count).
 constexpr std::size_t kNodeChunk = 1 << 14;
 
-core::MetricField structureMetric(const ImageValues& image, const StructureMetricOptions& o, int threads) {
+/// Index i of a line of n samples mirrored at its ends as BORDER_REFLECT does (fedcba|abcdef),
+/// repeatedly for kernels longer than the line.
+inline int reflected(int i, int n) {
+    if (n == 1) return 0;
+    while (i < 0 || i >= n) i = i < 0 ? -i - 1 : 2 * n - 1 - i;
+    return i;
+}
+
+/// The Gaussian taps OpenCV's GaussianBlur uses on float images for this sigma (a single tap
+/// 1 for sigma 0: no smoothing).
+std::vector<float> gaussianTaps(double sigma) {
+    if (sigma <= 0) return {1.0f};
+    const int size = cvRound(sigma * 4 * 2 + 1) | 1;
+    const cv::Mat k = cv::getGaussianKernel(size, sigma, CV_32F);
+    return std::vector<float>(k.ptr<float>(0), k.ptr<float>(0) + size);
+}
+
+/// T = G_rho * (gx gx^T) added to (txx, txy, tyy) at the nodes only (every s-th pixel): per
+/// node row, the vertical pass over full pixel rows (the products formed on the fly), then the
+/// horizontal pass at the node columns. The same sums as blurring the full-resolution products
+/// and keeping every s-th pixel, for 1/s of the vertical and 1/s^2 of the horizontal work.
+void addSmoothedProducts(const cv::Mat& gx, const cv::Mat& gy, const std::vector<float>& taps, int s, int threads,
+                         core::Grid2<Tensor2>& t, std::vector<float>& txx, std::vector<float>& txy,
+                         std::vector<float>& tyy) {
+    const int w = gx.cols, h = gx.rows, half = int(taps.size() / 2), nw = t.width();
+    detail::parallelChunks(std::size_t(t.height()), 8, threads, [&](std::size_t, std::size_t r0, std::size_t r1) {
+        std::vector<float> vxx(static_cast<std::size_t>(w)), vxy(vxx.size()), vyy(vxx.size());
+        for (int r = int(r0); r < int(r1); ++r) {
+            std::fill(vxx.begin(), vxx.end(), 0.f), std::fill(vxy.begin(), vxy.end(), 0.f);
+            std::fill(vyy.begin(), vyy.end(), 0.f);
+            for (int k = 0; k < int(taps.size()); ++k) {
+                const int y = reflected(r * s + k - half, h);
+                const float *px = gx.ptr<float>(y), *py = gy.ptr<float>(y), g = taps[std::size_t(k)];
+                for (int x = 0; x < w; ++x) {
+                    const float a = px[x], b = py[x];
+                    vxx[std::size_t(x)] += g * (a * a), vxy[std::size_t(x)] += g * (a * b);
+                    vyy[std::size_t(x)] += g * (b * b);
+                }
+            }
+            for (int c = 0; c < nw; ++c) {
+                float sxx = 0, sxy = 0, syy = 0;
+                for (int k = 0; k < int(taps.size()); ++k) {
+                    const auto x = std::size_t(reflected(c * s + k - half, w));
+                    const float g = taps[std::size_t(k)];
+                    sxx += g * vxx[x], sxy += g * vxy[x], syy += g * vyy[x];
+                }
+                const std::size_t i = std::size_t(r) * std::size_t(nw) + std::size_t(c);
+                txx[i] += sxx, txy[i] += sxy, tyy[i] += syy;
+            }
+        }
+    });
+}
+
+core::MetricField structureMetric(const ImageValues& image, const StructureMetricOptions& o, int s, int threads) {
     requireNonNegative(o.sigmaPx, "structure sigmaPx");
     requireNonNegative(o.rhoPx, "structure rhoPx");
     requirePositive(o.epsilon, "structure epsilon");
     if (!(o.alpha >= 0 && o.alpha <= 1)) throw core::InputError("image metric: structure alpha must be in [0, 1]");
-    cv::Mat txx = cv::Mat::zeros(image.height, image.width, CV_32F), txy = txx.clone(), tyy = txx.clone();
-    for (const cv::Mat& ch : channels32(image)) {
-        const cv::Mat s = smoothed(ch, o.sigmaPx);
-        const cv::Mat gx = derivative(s, 1, 0), gy = derivative(s, 0, 1);
-        txx += gx.mul(gx);
-        txy += gx.mul(gy);
-        tyy += gy.mul(gy);
+    core::Grid2<Tensor2> t(nodeGrid(image, s));
+    std::vector<float> txx(t.size(), 0.f), txy(t.size(), 0.f), tyy(t.size(), 0.f);
+    const std::vector<float> taps = gaussianTaps(o.rhoPx);
+    for (int k = 0; k < image.channels; ++k) {
+        cv::Mat gx, gy;
+        {
+            const cv::Mat smooth = smoothed(channelOf(image, k), o.sigmaPx);
+            gx = derivative(smooth, 1, 0), gy = derivative(smooth, 0, 1);
+        }
+        addSmoothedProducts(gx, gy, taps, s, threads, t, txx, txy, tyy);
     }
-    txx = smoothed(txx, o.rhoPx), txy = smoothed(txy, o.rhoPx), tyy = smoothed(tyy, o.rhoPx);
     const double e2 = o.epsilon * o.epsilon;
-    core::Grid2<Tensor2> t(pixelGrid(image));
-    detail::parallelChunks(
-        std::size_t(image.height), kRowChunk, threads, [&](std::size_t, std::size_t r0, std::size_t r1) {
-            for (int r = int(r0); r < int(r1); ++r) {
-                const float *pxx = txx.ptr<float>(r), *pxy = txy.ptr<float>(r), *pyy = tyy.ptr<float>(r);
-                for (int c = 0; c < image.width; ++c) {
-                    const double a = pxx[c], b = pxy[c], d = pyy[c];
-                    const double half = 0.5 * (a + d), rad = std::hypot(0.5 * (a - d), b);
-                    const double t1 = std::max(half + rad, 0.0), t2 = std::max(half - rad, 0.0);  // t1 >= t2
-                    const double d2 = e2 + t1 + t2;
-                    const double ratio = std::pow((e2 + t1) / (e2 + t2), 0.5 * o.alpha);
-                    // cheap along the edge (T's eigenvector of t2), expensive across it (the gradient
-                    // direction, projector P = (T - t2 Id) / (t1 - t2)): d2/ratio Id + d2 (ratio - 1/ratio) P
-                    const double lo = d2 / ratio, k = rad > 0 ? (d2 * ratio - lo) / (2 * rad) : 0.0;
-                    const double m = half - rad;
-                    t(r, c) = Tensor2(lo + k * (a - m), k * b, lo + k * (d - m));
-                }
-            }
-        });
+    detail::parallelChunks(t.size(), kNodeChunk, threads, [&](std::size_t, std::size_t i0, std::size_t i1) {
+        for (std::size_t i = i0; i < i1; ++i) {
+            const double a = txx[i], b = txy[i], d = tyy[i];
+            const double half = 0.5 * (a + d), rad = std::hypot(0.5 * (a - d), b);
+            const double t1 = std::max(half + rad, 0.0), t2 = std::max(half - rad, 0.0);  // t1 >= t2
+            const double d2 = e2 + t1 + t2;
+            const double ratio = std::pow((e2 + t1) / (e2 + t2), 0.5 * o.alpha);
+            // cheap along the edge (T's eigenvector of t2), expensive across it (the gradient
+            // direction, projector P = (T - t2 Id) / (t1 - t2)): d2/ratio Id + d2 (ratio - 1/ratio) P
+            const double lo = d2 / ratio, k = rad > 0 ? (d2 * ratio - lo) / (2 * rad) : 0.0;
+            const double m = half - rad;
+            t[i] = Tensor2(lo + k * (a - m), k * b, lo + k * (d - m));
+        }
+    });
     return core::MetricField(std::move(t));
 }
 
+/// abs(A) = (A^2 + abs(det A) Id) / sqrt(tr A^2 + 2 abs(det A)) of a symmetric 2x2 matrix
+/// (p, q; q, r): the same eigenvectors, eigenvalues abs(mu); no trigonometry.
+inline Tensor2 absOf(double p, double q, double r) {
+    const double det = std::abs(p * r - q * q), q2 = q * q;
+    const double n = std::sqrt(p * p + 2 * q2 + r * r + 2 * det);
+    if (!(n > 0)) return Tensor2(0, 0, 0);
+    return Tensor2((p * p + q2 + det) / n, q * (p + r) / n, (r * r + q2 + det) / n);
+}
+
 /// Per-pixel abs(H) summed over channels, entries smoothed by rho.
-void absHessian(const ImageValues& image, double sigma, double rho, cv::Mat& hxx, cv::Mat& hxy, cv::Mat& hyy) {
+void absHessian(const ImageValues& image, double sigma, double rho, int threads, cv::Mat& hxx, cv::Mat& hxy,
+                cv::Mat& hyy) {
     hxx = cv::Mat::zeros(image.height, image.width, CV_64F), hxy = hxx.clone(), hyy = hxx.clone();
     for (const cv::Mat& ch : channels64(image)) {
         const cv::Mat s = smoothed(ch, sigma);
         const cv::Mat dxx = derivative(s, 2, 0), dxy = derivative(s, 1, 1), dyy = derivative(s, 0, 2);
-        for (int r = 0; r < image.height; ++r)
-            for (int c = 0; c < image.width; ++c) {
-                const core::TensorEigen e =
-                    Tensor2(dxx.at<double>(r, c), dxy.at<double>(r, c), dyy.at<double>(r, c)).eigen();
-                const Tensor2 a = Tensor2::fromEigen(std::abs(e.l1), std::abs(e.l2), e.angleRad);
-                hxx.at<double>(r, c) += a.m11, hxy.at<double>(r, c) += a.m12, hyy.at<double>(r, c) += a.m22;
+        detail::parallelChunks(std::size_t(image.height), 8, threads, [&](std::size_t, std::size_t r0, std::size_t r1) {
+            for (int r = int(r0); r < int(r1); ++r) {
+                const double *pxx = dxx.ptr<double>(r), *pxy = dxy.ptr<double>(r), *pyy = dyy.ptr<double>(r);
+                double *oxx = hxx.ptr<double>(r), *oxy = hxy.ptr<double>(r), *oyy = hyy.ptr<double>(r);
+                for (int c = 0; c < image.width; ++c) {
+                    const Tensor2 a = absOf(pxx[c], pxy[c], pyy[c]);
+                    oxx[c] += a.m11, oxy[c] += a.m12, oyy[c] += a.m22;
+                }
             }
+        });
     }
     hxx = smoothed(hxx, rho), hxy = smoothed(hxy, rho), hyy = smoothed(hyy, rho);
 }
 
-core::MetricField hessianMetric(const ImageValues& image, const HessianMetricOptions& o) {
+core::MetricField hessianMetric(const ImageValues& image, const HessianMetricOptions& o, int s, int threads) {
     requireNonNegative(o.sigmaPx, "hessian sigmaPx");
     requireNonNegative(o.rhoPx, "hessian rhoPx");
     requirePositive(o.floor, "hessian floor");
     if (!(o.lpExponent >= 1) || !std::isfinite(o.lpExponent))
         throw core::InputError("image metric: hessian lpExponent must be >= 1");
     cv::Mat hxx, hxy, hyy;
-    absHessian(image, o.sigmaPx, o.rhoPx, hxx, hxy, hyy);
+    absHessian(image, o.sigmaPx, o.rhoPx, threads, hxx, hxy, hyy);
     const double power = -1.0 / (2.0 * o.lpExponent + 2.0);
-    core::Grid2<Tensor2> t(pixelGrid(image));
-    for (int r = 0; r < image.height; ++r)
-        for (int c = 0; c < image.width; ++c) {
-            const core::TensorEigen e =
-                Tensor2(hxx.at<double>(r, c), hxy.at<double>(r, c), hyy.at<double>(r, c)).eigen();
-            const double a = std::max(e.l1, o.floor), b = std::max(e.l2, o.floor);  // a: smaller abs(mu), e.e1
-            const double f = std::pow(a * b, power);
-            t(r, c) = Tensor2::fromEigen(f * a, f * b, e.angleRad);
-        }
+    core::Grid2<Tensor2> t(nodeGrid(image, s));
+    fillNodes(t, s, threads, [&](int r, int c) {
+        const core::TensorEigen e = Tensor2(hxx.at<double>(r, c), hxy.at<double>(r, c), hyy.at<double>(r, c)).eigen();
+        const double a = std::max(e.l1, o.floor), b = std::max(e.l2, o.floor);  // a: smaller abs(mu), e.e1
+        const double f = std::pow(a * b, power);
+        return Tensor2::fromEigen(f * a, f * b, e.angleRad);
+    });
     return core::MetricField(std::move(t));
 }
 
-core::MetricField curvatureMetric(const ImageValues& image, const CurvatureMetricOptions& o) {
+core::MetricField curvatureMetric(const ImageValues& image, const CurvatureMetricOptions& o, int s, int threads) {
     requireNonNegative(o.sigmaPx, "curvature sigmaPx");
     requirePositive(o.epsilon, "curvature epsilon");
     requirePositive(o.heightScale, "curvature heightScale");
     cv::Mat luma;
     lumaOf(image).convertTo(luma, CV_64F);
-    const cv::Mat s = smoothed(luma, o.sigmaPx);
-    core::Grid2<Tensor2> t(pixelGrid(image));
+    const cv::Mat sm = smoothed(luma, o.sigmaPx);
+    core::Grid2<Tensor2> t(nodeGrid(image, s));
     if (o.firstFundamentalForm) {
-        const cv::Mat gx = derivative(s, 1, 0) * o.heightScale, gy = derivative(s, 0, 1) * o.heightScale;
-        for (int r = 0; r < image.height; ++r)
-            for (int c = 0; c < image.width; ++c) {
-                const double fx = gx.at<double>(r, c), fy = gy.at<double>(r, c);
-                t(r, c) = Tensor2(1 + fx * fx, fx * fy, 1 + fy * fy);
-            }
+        const cv::Mat gx = derivative(sm, 1, 0) * o.heightScale, gy = derivative(sm, 0, 1) * o.heightScale;
+        fillNodes(t, s, threads, [&](int r, int c) {
+            const double fx = gx.at<double>(r, c), fy = gy.at<double>(r, c);
+            return Tensor2(1 + fx * fx, fx * fy, 1 + fy * fy);
+        });
         return core::MetricField(std::move(t));
     }
-    const cv::Mat dxx = derivative(s, 2, 0), dxy = derivative(s, 1, 1), dyy = derivative(s, 0, 2);
-    cv::Mat cost(image.height, image.width, CV_64F);
-    for (int r = 0; r < image.height; ++r)
-        for (int c = 0; c < image.width; ++c) {
-            const core::TensorEigen e =
-                Tensor2(dxx.at<double>(r, c), dxy.at<double>(r, c), dyy.at<double>(r, c)).eigen();
-            cost.at<double>(r, c) = o.epsilon + std::abs(e.l1) + std::abs(e.l2);
-        }
-    return fromCost(image, cost);
+    const cv::Mat dxx = derivative(sm, 2, 0), dxy = derivative(sm, 1, 1), dyy = derivative(sm, 0, 2);
+    fillNodes(t, s, threads, [&](int r, int c) {
+        const core::TensorEigen e = Tensor2(dxx.at<double>(r, c), dxy.at<double>(r, c), dyy.at<double>(r, c)).eigen();
+        return Tensor2::isotropic(o.epsilon + std::abs(e.l1) + std::abs(e.l2));
+    });
+    return core::MetricField(std::move(t));
 }
 
 /// Eigenvalues of every node of the raw metric.
@@ -237,11 +295,29 @@ double chunkedSum(std::size_t n, int threads, F&& f) {
     return sum;
 }
 
-double predicted(const RawEigen& e, double s, double lmin, double lmax, double aniso2, double c, int threads) {
+/// Pixel area each node stands for: the extents of its row and column (the last ones may be short).
+struct NodeAreas {
+    std::vector<double> row, col;
+    double operator()(std::size_t i) const { return row[i / col.size()] * col[i % col.size()]; }
+};
+
+/// Pixels of a line of n that node k (at pixel k s) stands for: those nearer to it than to the
+/// other nodes, [k s - s / 2, k s - s / 2 + s) clipped to the line (the last node up to its end).
+std::vector<double> extents(int nodes, int s, int pixels) {
+    std::vector<double> out(static_cast<std::size_t>(nodes));
+    for (int k = 0; k < nodes; ++k) {
+        const int lo = std::max(0, k * s - s / 2), hi = k + 1 == nodes ? pixels : k * s - s / 2 + s;
+        out[std::size_t(k)] = double(hi - lo);
+    }
+    return out;
+}
+
+double predicted(const RawEigen& e, const NodeAreas& area, double s, double lmin, double lmax, double aniso2, double c,
+                 int threads) {
     return c * chunkedSum(e.l1.size(), threads, [&](std::size_t i) {
                double a, b;
                bounded(s, e.l1[i], e.l2[i], lmin, lmax, aniso2, a, b);
-               return std::sqrt(a * b);
+               return area(i) * std::sqrt(a * b);
            });
 }
 
@@ -277,9 +353,9 @@ double scaleForBudget(F&& predict, double target, double x0) {
     return std::exp(0.5 * (lo + hi));
 }
 
-}  // namespace
-
-ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetOptions& o, int threads) {
+/// scaleMetricToBudget with each node counted for `area(i)` pixels.
+ImageMetricResult scaleToBudget(core::MetricField raw, const MetricBudgetOptions& o, int threads,
+                                const NodeAreas& area) {
     requireNonNegative(o.vertices, "budget vertices");
     requirePositive(o.unitMeshConstant, "budget unitMeshConstant");
     requirePositive(o.minSizePx, "budget minSizePx");
@@ -295,13 +371,14 @@ ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetO
         const Tensor2& m = raw.node(i);
         const double half = 0.5 * (m.m11 + m.m22), rad = std::hypot(0.5 * (m.m11 - m.m22), m.m12);
         e.l1[i] = std::max(half - rad, 1e-300), e.l2[i] = std::max(half + rad, 1e-300);
-        return std::sqrt(e.l1[i] * e.l2[i]);
+        return area(i) * std::sqrt(e.l1[i] * e.l2[i]);
     });
     double s = 1;
     if (o.vertices > 0 && rawSum > 0) {
         const double s0 = std::log(o.vertices / (o.unitMeshConstant * rawSum));
-        s = scaleForBudget([&](double x) { return predicted(e, x, lmin, lmax, aniso2, o.unitMeshConstant, threads); },
-                           o.vertices, s0);
+        s = scaleForBudget(
+            [&](double x) { return predicted(e, area, x, lmin, lmax, aniso2, o.unitMeshConstant, threads); },
+            o.vertices, s0);
     }
     ImageMetricResult r;
     r.scale = s;
@@ -314,36 +391,52 @@ ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetO
         const double k = gap > 1e-12 * e.l2[i] ? (b - a) / gap : 0.0;
         m = k == 0.0 ? Tensor2(0.5 * (a + b), 0, 0.5 * (a + b))
                      : Tensor2(a + k * (m.m11 - e.l1[i]), k * m.m12, a + k * (m.m22 - e.l1[i]));
-        return std::sqrt(b / a);
+        return area(i) * std::sqrt(b / a);
     });
-    r.predictedVertices = predicted(e, s, lmin, lmax, aniso2, o.unitMeshConstant, threads);
-    r.meanAnisotropy = n ? anisoSum / double(n) : 1.0;
+    r.predictedVertices = predicted(e, area, s, lmin, lmax, aniso2, o.unitMeshConstant, threads);
+    const double pixels = chunkedSum(n, threads, area);
+    r.meanAnisotropy = n ? anisoSum / pixels : 1.0;
     r.metric = std::move(raw);
     return r;
+}
+
+}  // namespace
+
+ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetOptions& o, int threads) {
+    const core::GridGeometry& g = raw.geometry();
+    const int s = std::max(1, int(std::lround(g.spacing)));
+    const NodeAreas area{extents(g.height, s, g.height * s), extents(g.width, s, g.width * s)};
+    return scaleToBudget(std::move(raw), o, threads, area);
 }
 
 ImageMetricResult imageMetric(const ImageValues& image, const ImageMetricOptions& options) {
     if (image.width < 1 || image.height < 1 || image.channels < 1)
         throw core::InputError("image metric: the image is empty");
+    if (options.nodeSpacingPx < 1)
+        throw core::InputError("image metric: nodeSpacingPx must be >= 1, got " +
+                               std::to_string(options.nodeSpacingPx));
+    const int s = options.nodeSpacingPx, threads = detail::resolveThreads(options.threads);
     core::MetricField raw;
     switch (options.kind) {
         case ImageMetricKind::Euclidean:
-            raw = core::MetricField::euclidean(pixelGrid(image));
+            raw = core::MetricField::euclidean(nodeGrid(image, s));
             break;
         case ImageMetricKind::Gradient:
-            raw = gradientMetric(image, options.gradient);
+            raw = gradientMetric(image, options.gradient, s, threads);
             break;
         case ImageMetricKind::Structure:
-            raw = structureMetric(image, options.structure, detail::resolveThreads(options.threads));
+            raw = structureMetric(image, options.structure, s, threads);
             break;
         case ImageMetricKind::Hessian:
-            raw = hessianMetric(image, options.hessian);
+            raw = hessianMetric(image, options.hessian, s, threads);
             break;
         case ImageMetricKind::Curvature:
-            raw = curvatureMetric(image, options.curvature);
+            raw = curvatureMetric(image, options.curvature, s, threads);
             break;
     }
-    ImageMetricResult r = scaleMetricToBudget(std::move(raw), options.budget, detail::resolveThreads(options.threads));
+    const core::GridGeometry& g = raw.geometry();
+    const NodeAreas area{extents(g.height, s, image.height), extents(g.width, s, image.width)};
+    ImageMetricResult r = scaleToBudget(std::move(raw), options.budget, threads, area);
     r.metric.validate(std::string("image metric (") + toString(options.kind) + ")");
     return r;
 }

@@ -118,3 +118,92 @@ TEST(ImageMetric, KindNamesRoundTripAndRejectUnknownNames) {
     }
     EXPECT_EQ(imaging::ImageMetricOptions{}.kind, K::Structure);  // the default of riemesh image and metric
 }
+
+namespace {
+
+/// A smooth colour pattern with a tilted edge: every kind has detail everywhere.
+imaging::ImageValues pattern(int w, int h, int channels) {
+    imaging::ImageValues v;
+    v.width = w, v.height = h, v.channels = channels;
+    v.data.resize(std::size_t(w) * std::size_t(h) * std::size_t(channels));
+    for (int r = 0; r < h; ++r)
+        for (int c = 0; c < w; ++c)
+            for (int k = 0; k < channels; ++k)
+                v.at(r, c, k) =
+                    float(120 + 60 * std::sin(0.13 * c + 0.5 * k) * std::cos(0.09 * r) + (c > 0.4 * r + 10 ? 50 : 0));
+    return v;
+}
+
+}  // namespace
+
+// The metric on every s-th pixel holds the full-resolution tensors at those pixels, bit for bit
+// (without budget scaling, which counts the nodes' areas and so differs), for every kind.
+TEST(ImageMetric, NodeSpacingKeepsTheTensorsAtTheNodes) {
+    using K = imaging::ImageMetricKind;
+    for (K kind : {K::Gradient, K::Structure, K::Hessian, K::Curvature}) {
+        for (int ch : {1, 3}) {
+            const auto img = pattern(53, 38, ch);
+            imaging::ImageMetricOptions o;
+            o.kind = kind;
+            o.threads = 1;
+            const auto full = imaging::imageMetric(img, o);
+            for (int s : {2, 3, 4}) {
+                o.nodeSpacingPx = s;
+                const auto coarse = imaging::imageMetric(img, o);
+                const core::GridGeometry& g = coarse.metric.geometry();
+                ASSERT_EQ(g.width, 52 / s + 1);
+                ASSERT_EQ(g.height, 37 / s + 1);
+                EXPECT_EQ(g.spacing, double(s));
+                for (int r = 0; r < g.height; ++r)
+                    for (int c = 0; c < g.width; ++c) {
+                        const core::Tensor2 &a = coarse.metric.node(r, c), &b = full.metric.node(r * s, c * s);
+                        ASSERT_EQ(a.m11, b.m11) << imaging::toString(kind) << " s " << s << " node " << r << "," << c;
+                        ASSERT_EQ(a.m12, b.m12);
+                        ASSERT_EQ(a.m22, b.m22);
+                    }
+            }
+        }
+    }
+}
+
+// With a budget, each node counts for the pixels it stands for: the coarse metric meets the
+// budget and its scale stays close to the full-resolution one.
+TEST(ImageMetric, NodeSpacingBudgetCountsNodeAreas) {
+    const auto img = pattern(97, 61, 1);
+    imaging::ImageMetricOptions o;
+    o.budget.vertices = 400;
+    const auto full = imaging::imageMetric(img, o);
+    o.nodeSpacingPx = 4;
+    const auto coarse = imaging::imageMetric(img, o);
+    EXPECT_NEAR(coarse.predictedVertices, 400, 0.4);
+    EXPECT_NEAR(coarse.scale, full.scale, 0.05 * full.scale);
+    EXPECT_NEAR(coarse.meanAnisotropy, full.meanAnisotropy, 0.05 * full.meanAnisotropy);
+    o.nodeSpacingPx = 0;
+    EXPECT_THROW(imaging::imageMetric(img, o), core::InputError);
+}
+
+// Threads change nothing: the same tensors, scale and prediction bit for bit, for every kind.
+TEST(ImageMetric, SameResultForOneAndTwoThreads) {
+    using K = imaging::ImageMetricKind;
+    const auto img = pattern(70, 45, 3);
+    for (K kind : {K::Gradient, K::Structure, K::Hessian, K::Curvature}) {
+        for (int s : {1, 3}) {
+            imaging::ImageMetricOptions o;
+            o.kind = kind;
+            o.nodeSpacingPx = s;
+            o.budget.vertices = 200;
+            o.threads = 1;
+            const auto one = imaging::imageMetric(img, o);
+            o.threads = 2;
+            const auto two = imaging::imageMetric(img, o);
+            EXPECT_EQ(one.scale, two.scale) << imaging::toString(kind);
+            EXPECT_EQ(one.predictedVertices, two.predictedVertices);
+            ASSERT_EQ(one.metric.tensors().size(), two.metric.tensors().size());
+            for (std::size_t i = 0; i < one.metric.tensors().size(); ++i) {
+                ASSERT_EQ(one.metric.node(i).m11, two.metric.node(i).m11) << imaging::toString(kind) << " node " << i;
+                ASSERT_EQ(one.metric.node(i).m12, two.metric.node(i).m12);
+                ASSERT_EQ(one.metric.node(i).m22, two.metric.node(i).m22);
+            }
+        }
+    }
+}

@@ -10,6 +10,7 @@
 ///   bench_image --one PERCENT [IMAGE] [--kind K] [--fit l2|interpolate] [--insert-fraction F]
 ///               [--batch F] [--relocate N] [--step PX] [--flip-rounds N] [--spacing PX]
 ///                                           one run with PSNR and the time of each stage
+///                                           (wall, and CPU of all threads)
 ///   bench_image --upscale IMAGE SIZE OUT    IMAGE resized to SIZE x SIZE (bicubic, cv::INTER_CUBIC),
 ///                                           the large inputs of docs/figures.md
 
@@ -28,6 +29,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -68,6 +70,13 @@ Run runPipeline(double density, const std::string& kind, imaging::FitMethod fit)
     return run;
 }
 
+/// CPU seconds (user + system, all threads) of this process so far.
+double processCpuSeconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
 /// Parses `--one` runs: the pipeline's tuning options from the command line, stage timings out.
 int one(int argc, char** argv) {
     double density = 2;
@@ -105,7 +114,14 @@ int one(int argc, char** argv) {
     const double read = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     o.vertices = std::size_t(std::lround(density / 100.0 * double(img.pixelCount())));
     o.metric.kind = imaging::parseImageMetricKind(kind);
+    // CPU seconds of each stage (all threads), from the progress calls at each stage's start:
+    // the figures that hold on a loaded machine, where the report's wall seconds do not.
+    std::vector<std::pair<std::string, double>> cpu;
+    o.progress = [&cpu](const std::string& stage) {
+        if (stage.rfind("improve: ", 0) != 0) cpu.emplace_back(stage, processCpuSeconds());
+    };
     const auto r = imaging::approximateImage(img, o);
+    cpu.emplace_back("end", processCpuSeconds());
     const auto& t = r.timings;
     std::printf("%.1f %% %s: %zu vertices, PSNR %.2f dB (before improve %.2f), SSIM %.4f, %zu flips\n", density,
                 kind.c_str(), r.mesh.vertexCount(), r.psnr, r.psnrBeforeImprove, r.ssim, r.flips);
@@ -113,6 +129,10 @@ int one(int argc, char** argv) {
         "seconds: read %.3f metric %.3f sampling %.3f triangulation %.3f fit %.3f improve %.3f render %.3f "
         "total %.3f; peak %.0f MB\n",
         read, t.metric, t.sampling, t.triangulation, t.fit, t.improve, t.render, read + t.total(), peakMB());
+    std::printf("cpu seconds:");
+    for (std::size_t k = 0; k + 1 < cpu.size(); ++k)
+        std::printf(" %s %.3f", cpu[k].first.c_str(), cpu[k + 1].second - cpu[k].second);
+    std::printf("; process %.3f\n", processCpuSeconds());
     return 0;
 }
 

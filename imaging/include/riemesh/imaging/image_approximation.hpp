@@ -59,8 +59,9 @@ struct ImageApproximationOptions {
     double relocationStepPx = 2.0;       ///< largest relocation step, pixels
     int samplingSpacingPx = 4;           ///< node spacing of the sampling grid, pixels (1 = every pixel)
     double boundarySpacingFactor = 1.0;  ///< boundary point spacing relative to sqrt(pixels / sampled vertices)
-    /// Keep the sampling metric in ImageApproximationResult::metric (e.g. to optimise the mesh in it);
-    /// off by default, since it holds one tensor per pixel.
+    /// Keep the sampling metric, on every pixel, in ImageApproximationResult::metric (e.g. to
+    /// optimise the mesh in it); off by default, since it holds one tensor per pixel (and the
+    /// pipeline then computes the tensors at the sampling grid's nodes only).
     bool keepMetric = false;
     /// Threads inside the image (per-pixel loops of the metric, the fit's bookkeeping, the
     /// rendering); 0 = all the cores the process may run on (its CPU affinity). The result is the

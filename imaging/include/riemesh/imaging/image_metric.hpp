@@ -85,20 +85,25 @@ struct ImageMetricOptions {
     MetricBudgetOptions budget;
     /// Threads for the per-pixel loops (0 = all cores); the result does not depend on it.
     int threads = 0;
+    /// The metric on every s-th pixel only: nodes (w - 1) / s + 1 by (h - 1) / s + 1, spacing s
+    /// (pixel units). The filters still run on every pixel; the tensors are those of the full
+    /// resolution at the nodes, and the budget counts each node for the pixels it stands for.
+    int nodeSpacingPx = 1;
 };
 
 struct ImageMetricResult {
-    core::MetricField metric;      ///< on the pixel grid, SPD everywhere
+    core::MetricField metric;      ///< on the pixel grid (every nodeSpacingPx-th pixel), SPD everywhere
     double scale = 1;              ///< factor s applied to the raw metric
     double predictedVertices = 0;  ///< unitMeshConstant * integral sqrt(det M) after scaling and bounds
-    double meanAnisotropy = 1;     ///< mean of sqrt(l2/l1) over pixels
+    double meanAnisotropy = 1;     ///< mean of sqrt(l2/l1) over pixels (each node for its pixels)
 };
 
 /// The metric of `image` (channels as in ImageValues). Throws core::InputError for an empty image or
 /// out-of-range options (negative scales, alpha outside [0,1], sizes not positive, ...).
 ImageMetricResult imageMetric(const ImageValues& image, const ImageMetricOptions& options = {});
 
-/// The size/anisotropy bounds and budget scaling of a raw metric (see the file comment), in place.
+/// The size/anisotropy bounds and budget scaling of a raw metric (see the file comment), in place;
+/// each node counts for spacing^2 pixels.
 /// Returns the scale and the prediction in an ImageMetricResult (metric moved in).
 /// `threads` as in ImageMetricOptions.
 ImageMetricResult scaleMetricToBudget(core::MetricField raw, const MetricBudgetOptions& options, int threads = 1);
