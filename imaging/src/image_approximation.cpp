@@ -89,7 +89,7 @@ void renderAndScore(const ImageValues& image, const PixelMap& map, ImageApproxim
     r.rendering = renderPiecewiseLinear8(r.mesh, map, r.mesh.attributes, image.channels, r.threads);
     const cv::Mat reference = toMat8(image);
     r.psnr = psnr(reference, r.rendering);
-    r.ssim = ssim(reference, r.rendering);
+    r.ssim = ssim(reference, r.rendering, r.threads);
 }
 
 }  // namespace

@@ -2,8 +2,11 @@
 
 #include "riemesh/core/error.hpp"
 
+#include "parallel.hpp"
+
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -24,29 +27,67 @@ void checkPair(const cv::Mat& a, const cv::Mat& b, const char* what) {
         throw core::InputError(std::string(what) + ": 8-bit pictures expected");
 }
 
-/// Mean SSIM of two single-channel CV_32F pictures (8-bit values: float sums are exact enough).
-double ssimChannel(const cv::Mat& x, const cv::Mat& y) {
-    const double c1 = std::pow(0.01 * 255, 2), c2 = std::pow(0.03 * 255, 2);
-    const cv::Size win(11, 11);
-    const double sigma = 1.5;
-    auto blur = [&](const cv::Mat& m) {
-        cv::Mat out;
-        cv::GaussianBlur(m, out, win, sigma, sigma, cv::BORDER_REFLECT);
-        return out;
-    };
-    const cv::Mat mx = blur(x), my = blur(y), xx = blur(x.mul(x)), yy = blur(y.mul(y)), xy = blur(x.mul(y));
-    const int r = (x.rows > 10 && x.cols > 10) ? 5 : 0;  // the border, where the window leaves the image
-    double sum = 0;
-    for (int i = r; i < x.rows - r; ++i) {
-        const float *pmx = mx.ptr<float>(i), *pmy = my.ptr<float>(i), *pxx = xx.ptr<float>(i), *pyy = yy.ptr<float>(i),
-                    *pxy = xy.ptr<float>(i);
-        for (int j = r; j < x.cols - r; ++j) {
-            const double a = pmx[j], b = pmy[j];
-            const double sxx = pxx[j] - a * a, syy = pyy[j] - b * b, sxy = pxy[j] - a * b;
-            sum += ((2 * a * b + c1) * (2 * sxy + c2)) / ((a * a + b * b + c1) * (sxx + syy + c2));
+constexpr int kSsimWindow = 11;        ///< window side, pixels
+constexpr double kSsimSigma = 1.5;     ///< window's Gaussian sigma, pixels
+constexpr std::size_t kSsimRows = 16;  ///< rows per chunk (fixed: the sums do not depend on the thread count)
+
+/// Index i of a line of n samples mirrored as BORDER_REFLECT does, repeatedly for short lines.
+inline int reflected(int i, int n) {
+    if (n == 1) return 0;
+    while (i < 0 || i >= n) i = i < 0 ? -i - 1 : 2 * n - 1 - i;
+    return i;
+}
+
+/// The five Gaussian-windowed moments of two channels along one row: mean x, mean y, and the
+/// means of x^2, y^2, xy, each padded by the window's half width on both sides (reflected).
+struct MomentRows {
+    std::vector<float> v[5], h[5];  // vertical sums (padded), horizontal sums
+    explicit MomentRows(std::size_t padded, std::size_t w) {
+        for (auto& x : v) x.assign(padded, 0.f);
+        for (auto& x : h) x.assign(w, 0.f);
+    }
+};
+
+/// Sum of the SSIM map over columns [c0, w - c0) of row y of channel k: the window's vertical
+/// pass over the rows of the 8-bit pictures, then its horizontal pass, then the SSIM formula.
+double ssimRow(const cv::Mat& x, const cv::Mat& y, int k, int row, int c0, const std::vector<float>& taps,
+               MomentRows& m) {
+    const int w = x.cols, h = x.rows, ch = x.channels(), half = int(taps.size() / 2);
+    for (auto& v : m.v) std::fill(v.begin(), v.end(), 0.f);
+    for (int t = 0; t < int(taps.size()); ++t) {
+        const int r = reflected(row + t - half, h);
+        const unsigned char *pa = x.ptr<unsigned char>(r), *pb = y.ptr<unsigned char>(r);
+        const float g = taps[std::size_t(t)];
+        float *mx = m.v[0].data() + half, *my = m.v[1].data() + half, *xx = m.v[2].data() + half,
+              *yy = m.v[3].data() + half, *xy = m.v[4].data() + half;
+        for (int c = 0; c < w; ++c) {
+            const float a = pa[c * ch + k], b = pb[c * ch + k];
+            mx[c] += g * a, my[c] += g * b, xx[c] += g * (a * a), yy[c] += g * (b * b), xy[c] += g * (a * b);
         }
     }
-    return sum / (double(x.rows - 2 * r) * double(x.cols - 2 * r));
+    for (auto& v : m.v)
+        for (int i = 0; i < half; ++i) {
+            v[std::size_t(i)] = v[std::size_t(half + reflected(i - half, w))];
+            v[std::size_t(half + w + i)] = v[std::size_t(half + reflected(w + i, w))];
+        }
+    for (int q = 0; q < 5; ++q) {
+        float* out = m.h[std::size_t(q)].data();
+        const float* in = m.v[std::size_t(q)].data();
+        std::fill(out, out + w, 0.f);
+        for (int t = 0; t < int(taps.size()); ++t) {
+            const float g = taps[std::size_t(t)];
+            for (int c = c0; c < w - c0; ++c) out[c] += g * in[c + t];
+        }
+    }
+    const double c1 = std::pow(0.01 * 255, 2), c2 = std::pow(0.03 * 255, 2);
+    double sum = 0;
+    for (int c = c0; c < w - c0; ++c) {
+        const double a = m.h[0][std::size_t(c)], b = m.h[1][std::size_t(c)];
+        const double sxx = m.h[2][std::size_t(c)] - a * a, syy = m.h[3][std::size_t(c)] - b * b,
+                     sxy = m.h[4][std::size_t(c)] - a * b;
+        sum += ((2 * a * b + c1) * (2 * sxy + c2)) / ((a * a + b * b + c1) * (sxx + syy + c2));
+    }
+    return sum;
 }
 
 }  // namespace
@@ -72,19 +113,24 @@ double psnr(const cv::Mat& reference, const cv::Mat& approximation) {
     return 10.0 * std::log10(255.0 * 255.0 / mse);
 }
 
-double ssim(const cv::Mat& reference, const cv::Mat& approximation) {
+double ssim(const cv::Mat& reference, const cv::Mat& approximation, int threads) {
     checkPair(reference, approximation, "ssim");
-    std::vector<cv::Mat> a, b;
-    cv::split(reference, a);
-    cv::split(approximation, b);
+    const cv::Mat k = cv::getGaussianKernel(kSsimWindow, kSsimSigma, CV_32F);
+    const std::vector<float> taps(k.ptr<float>(0), k.ptr<float>(0) + kSsimWindow);
+    const int rows = reference.rows, cols = reference.cols, channels = reference.channels();
+    const int r = (rows > 10 && cols > 10) ? kSsimWindow / 2 : 0;  // the border, where the window leaves the image
+    const std::size_t n = std::size_t(rows - 2 * r);
+    std::vector<double> part((n + kSsimRows - 1) / kSsimRows, 0.0);
+    detail::parallelChunks(n, kSsimRows, threads, [&](std::size_t chunk, std::size_t b, std::size_t e) {
+        MomentRows m(std::size_t(cols + kSsimWindow - 1), std::size_t(cols));
+        double s = 0;
+        for (int c = 0; c < channels; ++c)
+            for (std::size_t i = b; i < e; ++i) s += ssimRow(reference, approximation, c, int(i) + r, r, taps, m);
+        part[chunk] = s;
+    });
     double sum = 0;
-    for (std::size_t k = 0; k < a.size(); ++k) {
-        cv::Mat x, y;
-        a[k].convertTo(x, CV_32F);
-        b[k].convertTo(y, CV_32F);
-        sum += ssimChannel(x, y);
-    }
-    return sum / double(a.size());
+    for (double x : part) sum += x;
+    return sum / (double(rows - 2 * r) * double(cols - 2 * r) * channels);
 }
 
 }  // namespace riemesh::imaging

@@ -19,7 +19,9 @@ namespace riemesh::imaging {
 double meanSquaredError8(const cv::Mat& reference, const cv::Mat& approximation);
 /// Peak signal-to-noise ratio in dB (see above).
 double psnr(const cv::Mat& reference, const cv::Mat& approximation);
-/// Mean structural similarity in [-1, 1] (see above).
-double ssim(const cv::Mat& reference, const cv::Mat& approximation);
+/// Mean structural similarity in [-1, 1] (see above), in one pass over the rows (the window's
+/// separable sums per row, nothing the size of the picture held) on `threads` threads; the same
+/// bits whatever the thread count.
+double ssim(const cv::Mat& reference, const cv::Mat& approximation, int threads = 1);
 
 }  // namespace riemesh::imaging
