@@ -126,22 +126,32 @@ std::vector<float> gaussianTaps(double sigma) {
     return std::vector<float>(k.ptr<float>(0), k.ptr<float>(0) + size);
 }
 
-/// T = G_rho * (gx gx^T) added to (txx, txy, tyy) at the nodes only (every s-th pixel): per
+/// Node rows of the metric computed together: one strip of the image's rows at a time, so the
+/// derivative buffers hold a few hundred rows instead of the whole picture.
+constexpr int kStripPixelRows = 256;
+
+/// The derivatives gx, gy of one strip (pixel rows y0 .. y0 + gx.rows) and the node rows they serve.
+struct DerivativeStrip {
+    cv::Mat gx, gy;
+    int y0 = 0, nodeRow0 = 0, nodeRow1 = 0;
+};
+
+/// T = G_rho * (gx gx^T) added to (txx, txy, tyy) at the strip's nodes (every s-th pixel): per
 /// node row, the vertical pass over full pixel rows (the products formed on the fly), then the
 /// horizontal pass at the node columns. The same sums as blurring the full-resolution products
 /// and keeping every s-th pixel, for 1/s of the vertical and 1/s^2 of the horizontal work.
-void addSmoothedProducts(const cv::Mat& gx, const cv::Mat& gy, const std::vector<float>& taps, int s, int threads,
-                         core::Grid2<Tensor2>& t, std::vector<float>& txx, std::vector<float>& txy,
-                         std::vector<float>& tyy) {
-    const int w = gx.cols, h = gx.rows, half = int(taps.size() / 2), nw = t.width();
-    detail::parallelChunks(std::size_t(t.height()), 8, threads, [&](std::size_t, std::size_t r0, std::size_t r1) {
+void addSmoothedProducts(const DerivativeStrip& d, int h, const std::vector<float>& taps, int s, int threads, int nw,
+                         std::vector<float>& txx, std::vector<float>& txy, std::vector<float>& tyy) {
+    const int w = d.gx.cols, half = int(taps.size() / 2);
+    const std::size_t rows = std::size_t(d.nodeRow1 - d.nodeRow0);
+    detail::parallelChunks(rows, 8, threads, [&](std::size_t, std::size_t r0, std::size_t r1) {
         std::vector<float> vxx(static_cast<std::size_t>(w)), vxy(vxx.size()), vyy(vxx.size());
-        for (int r = int(r0); r < int(r1); ++r) {
+        for (int r = d.nodeRow0 + int(r0); r < d.nodeRow0 + int(r1); ++r) {
             std::fill(vxx.begin(), vxx.end(), 0.f), std::fill(vxy.begin(), vxy.end(), 0.f);
             std::fill(vyy.begin(), vyy.end(), 0.f);
             for (int k = 0; k < int(taps.size()); ++k) {
-                const int y = reflected(r * s + k - half, h);
-                const float *px = gx.ptr<float>(y), *py = gy.ptr<float>(y), g = taps[std::size_t(k)];
+                const int y = reflected(r * s + k - half, h) - d.y0;
+                const float *px = d.gx.ptr<float>(y), *py = d.gy.ptr<float>(y), g = taps[std::size_t(k)];
                 for (int x = 0; x < w; ++x) {
                     const float a = px[x], b = py[x];
                     vxx[std::size_t(x)] += g * (a * a), vxy[std::size_t(x)] += g * (a * b);
@@ -162,6 +172,27 @@ void addSmoothedProducts(const cv::Mat& gx, const cv::Mat& gy, const std::vector
     });
 }
 
+/// Channel k's derivatives on the pixel rows [lo, hi): the rows around them smoothed by sigma
+/// (enough of them that the rows used are those of the whole picture's smoothing), then the
+/// Sobel kernels on a view of [lo, hi) that reads the smoothed rows beside it (OpenCV filters a
+/// view with the pixels outside it, and reflects only at the picture's border).
+void derivativesOfRows(const cv::Mat& picture, int k, double sigma, int lo, int hi, cv::Mat& channel, cv::Mat& smooth,
+                       DerivativeStrip& d) {
+    const int h = picture.rows, blurHalf = sigma > 0 ? (cvRound(sigma * 8 + 1) | 1) / 2 : 0;
+    const int e0 = std::max(0, lo - 1 - blurHalf), e1 = std::min(h, hi + 1 + blurHalf);
+    if (picture.channels() == 1)
+        channel = picture.rowRange(e0, e1);  // a view: the smoothing reads the rows beside it too
+    else
+        cv::extractChannel(picture.rowRange(e0, e1), channel, k);
+    if (sigma > 0)
+        cv::GaussianBlur(channel, smooth, cv::Size(0, 0), sigma, sigma, cv::BORDER_REFLECT);
+    else
+        channel.copyTo(smooth);
+    const cv::Mat rows = smooth.rowRange(lo - e0, hi - e0);
+    d.gx = derivative(rows, 1, 0), d.gy = derivative(rows, 0, 1);
+    d.y0 = lo;
+}
+
 core::MetricField structureMetric(const ImageValues& image, const StructureMetricOptions& o, int s, int threads) {
     requireNonNegative(o.sigmaPx, "structure sigmaPx");
     requireNonNegative(o.rhoPx, "structure rhoPx");
@@ -170,13 +201,17 @@ core::MetricField structureMetric(const ImageValues& image, const StructureMetri
     core::Grid2<Tensor2> t(nodeGrid(image, s));
     std::vector<float> txx(t.size(), 0.f), txy(t.size(), 0.f), tyy(t.size(), 0.f);
     const std::vector<float> taps = gaussianTaps(o.rhoPx);
-    for (int k = 0; k < image.channels; ++k) {
-        cv::Mat gx, gy;
-        {
-            const cv::Mat smooth = smoothed(channelOf(image, k), o.sigmaPx);
-            gx = derivative(smooth, 1, 0), gy = derivative(smooth, 0, 1);
+    const int h = image.height, half = int(taps.size() / 2), perStrip = std::max(1, kStripPixelRows / s);
+    const cv::Mat picture(h, image.width, CV_32FC(image.channels), const_cast<float*>(image.data.data()));
+    cv::Mat channel, smooth;
+    DerivativeStrip d;
+    for (int r0 = 0; r0 < t.height(); r0 += perStrip) {
+        d.nodeRow0 = r0, d.nodeRow1 = std::min(t.height(), r0 + perStrip);
+        const int lo = std::max(0, r0 * s - half), hi = std::min(h, (d.nodeRow1 - 1) * s + half + 1);
+        for (int k = 0; k < image.channels; ++k) {
+            derivativesOfRows(picture, k, o.sigmaPx, lo, hi, channel, smooth, d);
+            addSmoothedProducts(d, h, taps, s, threads, t.width(), txx, txy, tyy);
         }
-        addSmoothedProducts(gx, gy, taps, s, threads, t, txx, txy, tyy);
     }
     const double e2 = o.epsilon * o.epsilon;
     detail::parallelChunks(t.size(), kNodeChunk, threads, [&](std::size_t, std::size_t i0, std::size_t i1) {
