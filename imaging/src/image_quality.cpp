@@ -48,23 +48,41 @@ struct MomentRows {
     }
 };
 
-/// Sum of the SSIM map over columns [c0, w - c0) of row y of channel k: the window's vertical
-/// pass over the rows of the 8-bit pictures, then its horizontal pass, then the SSIM formula.
-double ssimRow(const cv::Mat& x, const cv::Mat& y, int k, int row, int c0, const std::vector<float>& taps,
-               MomentRows& m) {
-    const int w = x.cols, h = x.rows, ch = x.channels(), half = int(taps.size() / 2);
-    for (auto& v : m.v) std::fill(v.begin(), v.end(), 0.f);
-    for (int t = 0; t < int(taps.size()); ++t) {
-        const int r = reflected(row + t - half, h);
-        const unsigned char *pa = x.ptr<unsigned char>(r), *pb = y.ptr<unsigned char>(r);
-        const float g = taps[std::size_t(t)];
-        float *mx = m.v[0].data() + half, *my = m.v[1].data() + half, *xx = m.v[2].data() + half,
-              *yy = m.v[3].data() + half, *xy = m.v[4].data() + half;
-        for (int c = 0; c < w; ++c) {
-            const float a = pa[c * ch + k], b = pb[c * ch + k];
-            mx[c] += g * a, my[c] += g * b, xx[c] += g * (a * a), yy[c] += g * (b * b), xy[c] += g * (a * b);
-        }
+/// Channel k of row `row` of an 8-bit picture as floats.
+void channelRow(const cv::Mat& m, int row, int k, float* __restrict out) {
+    const unsigned char* p = m.ptr<unsigned char>(row);
+    const int w = m.cols, ch = m.channels();
+    if (ch == 1)
+        for (int c = 0; c < w; ++c) out[c] = p[c];
+    else
+        for (int c = 0; c < w; ++c) out[c] = p[c * ch + k];
+}
+
+/// The vertical pass's step for one row of taps: the moments' sums gain g times a row's terms
+/// (separate arrays, so that the loop runs on vector registers).
+void addMoments(const float* __restrict a, const float* __restrict b, float g, int w, float* __restrict mx,
+                float* __restrict my, float* __restrict xx, float* __restrict yy, float* __restrict xy) {
+    for (int c = 0; c < w; ++c) {
+        const float p = a[c], q = b[c];
+        mx[c] += g * p, my[c] += g * q, xx[c] += g * (p * p), yy[c] += g * (q * q), xy[c] += g * (p * q);
     }
+}
+
+/// out[c] += g in[c + t] for c in [c0, c1): one tap of the horizontal pass.
+void addShifted(const float* __restrict in, float g, int c0, int c1, float* __restrict out) {
+    for (int c = c0; c < c1; ++c) out[c] += g * in[c];
+}
+
+/// Sum of the SSIM map over columns [c0, w - c0) of one row: the window's vertical pass over
+/// the rows `a[t]`, `b[t]` (t < taps, one channel as floats), then its horizontal pass, then the
+/// SSIM formula.
+double ssimRow(const float* const* a, const float* const* b, int w, int c0, const std::vector<float>& taps,
+               MomentRows& m) {
+    const int half = int(taps.size() / 2);
+    for (auto& v : m.v) std::fill(v.begin(), v.end(), 0.f);
+    for (int t = 0; t < int(taps.size()); ++t)
+        addMoments(a[t], b[t], taps[std::size_t(t)], w, m.v[0].data() + half, m.v[1].data() + half,
+                   m.v[2].data() + half, m.v[3].data() + half, m.v[4].data() + half);
     for (auto& v : m.v)
         for (int i = 0; i < half; ++i) {
             v[std::size_t(i)] = v[std::size_t(half + reflected(i - half, w))];
@@ -72,12 +90,9 @@ double ssimRow(const cv::Mat& x, const cv::Mat& y, int k, int row, int c0, const
         }
     for (int q = 0; q < 5; ++q) {
         float* out = m.h[std::size_t(q)].data();
-        const float* in = m.v[std::size_t(q)].data();
         std::fill(out, out + w, 0.f);
-        for (int t = 0; t < int(taps.size()); ++t) {
-            const float g = taps[std::size_t(t)];
-            for (int c = c0; c < w - c0; ++c) out[c] += g * in[c + t];
-        }
+        for (int t = 0; t < int(taps.size()); ++t)
+            addShifted(m.v[std::size_t(q)].data() + t, taps[std::size_t(t)], c0, w - c0, out);
     }
     const double c1 = std::pow(0.01 * 255, 2), c2 = std::pow(0.03 * 255, 2);
     double sum = 0;
@@ -123,9 +138,22 @@ double ssim(const cv::Mat& reference, const cv::Mat& approximation, int threads)
     std::vector<double> part((n + kSsimRows - 1) / kSsimRows, 0.0);
     detail::parallelChunks(n, kSsimRows, threads, [&](std::size_t chunk, std::size_t b, std::size_t e) {
         MomentRows m(std::size_t(cols + kSsimWindow - 1), std::size_t(cols));
+        const int first = int(b) + r - kSsimWindow / 2, count = int(e - b) + kSsimWindow - 1;
+        std::vector<float> fa(static_cast<std::size_t>(count) * std::size_t(cols)), fb(fa.size());
+        std::vector<const float*> pa(static_cast<std::size_t>(count)), pb(pa.size());
         double s = 0;
-        for (int c = 0; c < channels; ++c)
-            for (std::size_t i = b; i < e; ++i) s += ssimRow(reference, approximation, c, int(i) + r, r, taps, m);
+        for (int c = 0; c < channels; ++c) {
+            // the chunk's rows (and the window's around them) of channel c as floats, once
+            for (int j = 0; j < count; ++j) {
+                float *da = fa.data() + std::size_t(j) * std::size_t(cols),
+                      *db = fb.data() + std::size_t(j) * std::size_t(cols);
+                channelRow(reference, reflected(first + j, rows), c, da);
+                channelRow(approximation, reflected(first + j, rows), c, db);
+                pa[std::size_t(j)] = da, pb[std::size_t(j)] = db;
+            }
+            for (std::size_t i = b; i < e; ++i)
+                s += ssimRow(pa.data() + (i - b), pb.data() + (i - b), cols, r, taps, m);
+        }
         part[chunk] = s;
     });
     double sum = 0;
