@@ -39,8 +39,14 @@ void validate(const ImageValues& image, const ImageApproximationOptions& o) {
 }
 
 /// Farthest point samples: the exact boundary points first, then the FPS points.
+/// Sampling grids from this many nodes on report their progress (about a second of sampling and more).
+constexpr std::size_t kSamplingProgressNodes = std::size_t(1) << 20;
+
+/// Farthest point samples: the exact boundary points first, then the FPS points; on large grids
+/// `progress` hears "sampling: K of N points" at each quarter.
 std::vector<core::Point2> samplePoints(const core::MetricField& metric, const std::vector<core::Point2>& boundary,
-                                       std::size_t total, int spacing) {
+                                       std::size_t total, int spacing,
+                                       const std::function<void(const std::string&)>& progress) {
     const core::GridGeometry& g = metric.geometry();
     const core::Point2 maxC = g.maxCorner();
     std::vector<core::Point2> snapped;
@@ -57,12 +63,18 @@ std::vector<core::Point2> samplePoints(const core::MetricField& metric, const st
     fo.initialPoints = snapped;
     fo.seedTogether = true;
     fo.maxPoints = std::min(snapped.size() + extra, g.size());
-    const refine::FarthestPointResult r = refine::farthestPointSampling(metric, fo);
+    refine::FarthestPointSampler sampler(metric, fo);
+    sampler.init();
+    const std::size_t quarter = progress && g.size() >= kSamplingProgressNodes ? fo.maxPoints / 4 : 0;
+    for (std::size_t next = quarter; sampler.step();)
+        for (; quarter > 0 && sampler.points().size() >= next && next < fo.maxPoints; next += quarter)
+            progress("sampling: " + std::to_string(next) + " of " + std::to_string(fo.maxPoints) + " points");
+    const std::vector<core::Point2>& points = sampler.points();
     // Samples on the last column/row of a coarse grid sit less than `spacing` px from the image's
     // right/bottom side: put them on it, so no sliver is left between them and the boundary.
     double right = 0, bottom = 0;
     for (const core::Point2& p : boundary) right = std::max(right, p.x()), bottom = std::max(bottom, p.y());
-    for (auto it = r.points.begin() + long(snapped.size()); it != r.points.end(); ++it) {
+    for (auto it = points.begin() + long(snapped.size()); it != points.end(); ++it) {
         core::Point2 p = *it;
         if (p.x() >= maxC.x() - 1e-9) p.x() = right;
         if (p.y() >= maxC.y() - 1e-9) p.y() = bottom;
@@ -123,7 +135,7 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     std::vector<core::Point2> boundary = rectangleBoundaryPoints(image.width, image.height, spacing);
     if (boundary.size() * 2 > sampled)
         boundary = rectangleBoundaryPoints(image.width, image.height, 1e18);  // corners only
-    const std::vector<core::Point2> points = samplePoints(metric.metric, boundary, sampled, s);
+    const std::vector<core::Point2> points = samplePoints(metric.metric, boundary, sampled, s, o.progress);
     metric.metric = core::MetricField();  // not held through the improvement
     r.timings.sampling = since(t);
 

@@ -118,7 +118,7 @@ int one(int argc, char** argv) {
     // the figures that hold on a loaded machine, where the report's wall seconds do not.
     std::vector<std::pair<std::string, double>> cpu;
     o.progress = [&cpu](const std::string& stage) {
-        if (stage.rfind("improve: ", 0) != 0) cpu.emplace_back(stage, processCpuSeconds());
+        if (stage.find(':') == std::string::npos) cpu.emplace_back(stage, processCpuSeconds());  // not a step
     };
     const auto r = imaging::approximateImage(img, o);
     cpu.emplace_back("end", processCpuSeconds());

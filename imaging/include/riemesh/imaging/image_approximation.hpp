@@ -68,7 +68,9 @@ struct ImageApproximationOptions {
     /// same bit for bit whatever the count.
     int threads = 0;
     /// Called with a stage name as each stage starts ("metric", "sampling", ...), and with
-    /// "improve: STEP" as each step of the improvement starts (data_dependent.hpp); may be empty.
+    /// "improve: STEP" as each step of the improvement starts (data_dependent.hpp), and with
+    /// "sampling: K of N points" at each quarter of a sampling grid of 2^20 nodes or more (images
+    /// from about 4096 x 4096 pixels, where the sampling takes seconds); may be empty.
     std::function<void(const std::string&)> progress;
 };
 

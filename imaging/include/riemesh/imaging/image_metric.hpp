@@ -3,7 +3,8 @@
 /// Riemannian metrics derived from images (docs/design.md 2.6), on the pixel grid.
 ///
 /// The metric lives on the pixel centres: a grid with origin (0,0) and spacing 1, node
-/// [row i, col j] at (x = j, y = i). Image values are on the 8-bit scale (image_values.hpp), so
+/// [row i, col j] at (x = j, y = i); or, with `nodeSpacingPx` s > 1, on every s-th pixel
+/// (spacing s), the filters still run on every pixel. Image values are on the 8-bit scale (image_values.hpp), so
 /// derivatives are in grey levels per pixel (gradient) and grey levels per pixel^2 (Hessian).
 /// Every kind produces tensors M; triangles of a unit mesh have size 1/sqrt(l_i) pixels along the
 /// eigenvector e_i (docs/design.md 1), and are stretched along the cheap direction e1.
