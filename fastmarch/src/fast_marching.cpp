@@ -306,18 +306,19 @@ int FastMarcher::addSource(const Source& source) {
     Impl& d = *impl_;
     const GridGeometry& g = d.U.geometry();
     const Point2& p = source.position;
-    const std::string name = "source " + std::to_string(d.sources.size()) + " at " + pointText(p);
+    // the name for the messages, only when there is one (sampling adds a source per point)
+    auto name = [&] { return "source " + std::to_string(d.sources.size()) + " at " + pointText(p); };
     if (!p.allFinite() || !g.contains(p)) {
         std::ostringstream os;
-        os << name << " is outside the grid [" << g.minCorner().x() << ", " << g.maxCorner().x() << "] x ["
+        os << name() << " is outside the grid [" << g.minCorner().x() << ", " << g.maxCorner().x() << "] x ["
            << g.minCorner().y() << ", " << g.maxCorner().y() << "]";
         throw InputError(os.str());
     }
     const std::size_t nearest = nearestNode(g, p);
     if (!d.st.inside(nearest))
-        throw InputError(name + " is outside the domain mask (nearest node row " + std::to_string(g.rowOf(nearest)) +
+        throw InputError(name() + " is outside the domain mask (nearest node row " + std::to_string(g.rowOf(nearest)) +
                          ", col " + std::to_string(g.colOf(nearest)) + ")");
-    if (!std::isfinite(source.startValue)) throw InputError(name + ": start value is not finite");
+    if (!std::isfinite(source.startValue)) throw InputError(name() + ": start value is not finite");
     const bool fresh = d.done();
     d.nextEpoch();
     if (fresh) d.startPropagation();
