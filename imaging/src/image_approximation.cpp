@@ -99,7 +99,7 @@ void report(const ImageApproximationOptions& o, const char* stage) {
 /// Renders r.mesh with its vertex values at the input size; sets r.rendering, r.psnr and r.ssim.
 void renderAndScore(const ImageValues& image, const PixelMap& map, ImageApproximationResult& r) {
     r.rendering = renderPiecewiseLinear8(r.mesh, map, r.mesh.attributes, image.channels, r.threads);
-    const cv::Mat reference = toMat8(image);
+    const cv::Mat reference = toMat8(image, r.threads);
     r.psnr = psnr(reference, r.rendering);
     r.ssim = ssim(reference, r.rendering, r.threads);
 }

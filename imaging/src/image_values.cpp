@@ -1,5 +1,7 @@
 #include "riemesh/imaging/image_values.hpp"
 
+#include "parallel.hpp"
+
 #include "riemesh/core/error.hpp"
 
 #include <algorithm>
@@ -63,16 +65,18 @@ cv::Mat channelOf(const ImageValues& values, int k) {
     return out;
 }
 
-cv::Mat toMat8(const ImageValues& values) {
+cv::Mat toMat8(const ImageValues& values, int threads) {
     cv::Mat out(values.height, values.width, CV_8UC(values.channels));
-    for (int r = 0; r < values.height; ++r) {
-        unsigned char* row = out.ptr<unsigned char>(r);
-        for (int c = 0; c < values.width; ++c)
-            for (int k = 0; k < values.channels; ++k) {
-                const float x = std::clamp(std::round(values.at(r, c, k)), 0.0f, 255.0f);
-                row[c * values.channels + k] = static_cast<unsigned char>(x);
-            }
-    }
+    const std::size_t n = values.data.size();
+    unsigned char* px = out.ptr<unsigned char>(0);  // continuous: freshly allocated, same order as data
+    const float* in = values.data.data();
+    detail::parallelChunks(n, std::size_t(1) << 18, threads, [&](std::size_t, std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            // std::round(clamp(x)) without the call: the integer part plus one from a half up
+            const float x = std::clamp(in[i], 0.0f, 255.0f), t = float(int(x));
+            px[i] = static_cast<unsigned char>(int(t) + (x - t >= 0.5f ? 1 : 0));
+        }
+    });
     return out;
 }
 

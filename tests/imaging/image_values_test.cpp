@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+
 using namespace riemesh;
 
 TEST(ImageValues, Grey8And16BitShareTheScale) {
@@ -55,4 +59,35 @@ TEST(ImageValues, BadInputsThrow) {
     } catch (const core::InputError& e) {
         EXPECT_NE(std::string(e.what()).find("photo.png"), std::string::npos);
     }
+}
+
+// toMat8 rounds halves away from zero and clamps, exactly as std::round then clamping would,
+// on values near the halves, outside [0, 255] and large enough for several chunks, on 1 and 2 threads.
+TEST(ImageValues, ToMat8RoundsLikeStdRound) {
+    imaging::ImageValues v;
+    v.width = 700, v.height = 400, v.channels = 3;
+    v.data.resize(std::size_t(v.width) * std::size_t(v.height) * 3);
+    const float special[] = {-3.f,
+                             -0.5f,
+                             -0.49999997f,
+                             0.f,
+                             0.49999997f,
+                             0.5f,
+                             1.5f,
+                             2.5f,
+                             127.5f,
+                             254.49998f,
+                             254.5f,
+                             255.f,
+                             255.4f,
+                             300.f,
+                             std::nextafter(0.5f, 1.f),
+                             std::nextafter(12.5f, 0.f)};
+    for (std::size_t i = 0; i < v.data.size(); ++i)
+        v.data[i] = i < std::size(special) ? special[i] : float((i * 7919) % 26000) / 100.f - 2.f;
+    const cv::Mat one = imaging::toMat8(v, 1), two = imaging::toMat8(v, 2);
+    ASSERT_TRUE(one.isContinuous());
+    for (std::size_t i = 0; i < v.data.size(); ++i)
+        ASSERT_EQ(int(one.data[i]), int(std::clamp(std::round(v.data[i]), 0.0f, 255.0f))) << "value " << v.data[i];
+    EXPECT_EQ(cv::norm(one, two, cv::NORM_INF), 0.0);
 }

@@ -59,7 +59,8 @@ cv::Mat lumaOf(const ImageValues& values);
 /// Channel k as a single-channel CV_32F matrix (a copy).
 cv::Mat channelOf(const ImageValues& values, int k);
 
-/// Rounds and clamps to an 8-bit image with the same channels (CV_8UC1 or CV_8UC3).
-cv::Mat toMat8(const ImageValues& values);
+/// Rounds (halves away from zero) and clamps to an 8-bit image with the same channels (CV_8UC1
+/// or CV_8UC3), on `threads` threads (fixed chunks: the same bytes whatever the count).
+cv::Mat toMat8(const ImageValues& values, int threads = 1);
 
 }  // namespace riemesh::imaging
