@@ -38,23 +38,15 @@ void validate(const ImageValues& image, const ImageApproximationOptions& o) {
     if (o.flipRounds < 0) throw core::InputError("image approximation: flipRounds must be >= 0");
 }
 
-/// The metric every s-th pixel (same tensors, spacing s).
-core::MetricField subsample(const core::MetricField& m, int s) {
-    if (s == 1) return m;
-    const core::GridGeometry& g = m.geometry();
-    core::GridGeometry c;
-    c.width = (g.width - 1) / s + 1;
-    c.height = (g.height - 1) / s + 1;
-    c.spacing = double(s);
-    core::Grid2<core::Tensor2> t(c);
-    for (int r = 0; r < c.height; ++r)
-        for (int col = 0; col < c.width; ++col) t(r, col) = m.node(r * s, col * s);
-    return core::MetricField(std::move(t));
-}
-
 /// Farthest point samples: the exact boundary points first, then the FPS points.
+/// Sampling grids from this many nodes on report their progress (about a second of sampling and more).
+constexpr std::size_t kSamplingProgressNodes = std::size_t(1) << 20;
+
+/// Farthest point samples: the exact boundary points first, then the FPS points; on large grids
+/// `progress` hears "sampling: K of N points" at each quarter.
 std::vector<core::Point2> samplePoints(const core::MetricField& metric, const std::vector<core::Point2>& boundary,
-                                       std::size_t total, int spacing) {
+                                       std::size_t total, int spacing,
+                                       const std::function<void(const std::string&)>& progress) {
     const core::GridGeometry& g = metric.geometry();
     const core::Point2 maxC = g.maxCorner();
     std::vector<core::Point2> snapped;
@@ -71,12 +63,18 @@ std::vector<core::Point2> samplePoints(const core::MetricField& metric, const st
     fo.initialPoints = snapped;
     fo.seedTogether = true;
     fo.maxPoints = std::min(snapped.size() + extra, g.size());
-    const refine::FarthestPointResult r = refine::farthestPointSampling(metric, fo);
+    refine::FarthestPointSampler sampler(metric, fo);
+    sampler.init();
+    const std::size_t quarter = progress && g.size() >= kSamplingProgressNodes ? fo.maxPoints / 4 : 0;
+    for (std::size_t next = quarter; sampler.step();)
+        for (; quarter > 0 && sampler.points().size() >= next && next < fo.maxPoints; next += quarter)
+            progress("sampling: " + std::to_string(next) + " of " + std::to_string(fo.maxPoints) + " points");
+    const std::vector<core::Point2>& points = sampler.points();
     // Samples on the last column/row of a coarse grid sit less than `spacing` px from the image's
     // right/bottom side: put them on it, so no sliver is left between them and the boundary.
     double right = 0, bottom = 0;
     for (const core::Point2& p : boundary) right = std::max(right, p.x()), bottom = std::max(bottom, p.y());
-    for (auto it = r.points.begin() + long(snapped.size()); it != r.points.end(); ++it) {
+    for (auto it = points.begin() + long(snapped.size()); it != points.end(); ++it) {
         core::Point2 p = *it;
         if (p.x() >= maxC.x() - 1e-9) p.x() = right;
         if (p.y() >= maxC.y() - 1e-9) p.y() = bottom;
@@ -101,9 +99,9 @@ void report(const ImageApproximationOptions& o, const char* stage) {
 /// Renders r.mesh with its vertex values at the input size; sets r.rendering, r.psnr and r.ssim.
 void renderAndScore(const ImageValues& image, const PixelMap& map, ImageApproximationResult& r) {
     r.rendering = renderPiecewiseLinear8(r.mesh, map, r.mesh.attributes, image.channels, r.threads);
-    const cv::Mat reference = toMat8(image);
+    const cv::Mat reference = toMat8(image, r.threads);
     r.psnr = psnr(reference, r.rendering);
-    r.ssim = ssim(reference, r.rendering);
+    r.ssim = ssim(reference, r.rendering, r.threads);
 }
 
 }  // namespace
@@ -118,11 +116,17 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
 
     report(o, "metric");
     auto t = Clock::now();
+    const int s = samplingSpacing(image, sampled, o.samplingSpacingPx);
     ImageMetricOptions mo = o.metric;
     mo.budget.vertices = double(sampled);
     mo.threads = r.threads;
+    mo.nodeSpacingPx = s;  // the sampling grid: the tensors only where the sampling reads them
     ImageMetricResult metric = imageMetric(image, mo);
     r.meanAnisotropy = metric.meanAnisotropy;
+    if (o.keepMetric) {
+        mo.nodeSpacingPx = 1;
+        r.metric = imageMetric(image, mo).metric;
+    }
     r.timings.metric = since(t);
 
     report(o, "sampling");
@@ -131,12 +135,8 @@ ImageApproximationResult approximateImage(const ImageValues& image, const ImageA
     std::vector<core::Point2> boundary = rectangleBoundaryPoints(image.width, image.height, spacing);
     if (boundary.size() * 2 > sampled)
         boundary = rectangleBoundaryPoints(image.width, image.height, 1e18);  // corners only
-    const int s = samplingSpacing(image, sampled, o.samplingSpacingPx);
-    const std::vector<core::Point2> points = samplePoints(subsample(metric.metric, s), boundary, sampled, s);
-    if (o.keepMetric)
-        r.metric = std::move(metric.metric);
-    else
-        metric.metric = core::MetricField();  // one tensor per pixel: not held through the improvement
+    const std::vector<core::Point2> points = samplePoints(metric.metric, boundary, sampled, s, o.progress);
+    metric.metric = core::MetricField();  // not held through the improvement
     r.timings.sampling = since(t);
 
     report(o, "triangulation");

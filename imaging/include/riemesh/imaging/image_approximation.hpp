@@ -59,15 +59,18 @@ struct ImageApproximationOptions {
     double relocationStepPx = 2.0;       ///< largest relocation step, pixels
     int samplingSpacingPx = 4;           ///< node spacing of the sampling grid, pixels (1 = every pixel)
     double boundarySpacingFactor = 1.0;  ///< boundary point spacing relative to sqrt(pixels / sampled vertices)
-    /// Keep the sampling metric in ImageApproximationResult::metric (e.g. to optimise the mesh in it);
-    /// off by default, since it holds one tensor per pixel.
+    /// Keep the sampling metric, on every pixel, in ImageApproximationResult::metric (e.g. to
+    /// optimise the mesh in it); off by default, since it holds one tensor per pixel (and the
+    /// pipeline then computes the tensors at the sampling grid's nodes only).
     bool keepMetric = false;
     /// Threads inside the image (per-pixel loops of the metric, the fit's bookkeeping, the
     /// rendering); 0 = all the cores the process may run on (its CPU affinity). The result is the
     /// same bit for bit whatever the count.
     int threads = 0;
     /// Called with a stage name as each stage starts ("metric", "sampling", ...), and with
-    /// "improve: STEP" as each step of the improvement starts (data_dependent.hpp); may be empty.
+    /// "improve: STEP" as each step of the improvement starts (data_dependent.hpp), and with
+    /// "sampling: K of N points" at each quarter of a sampling grid of 2^20 nodes or more (images
+    /// from about 4096 x 4096 pixels, where the sampling takes seconds); may be empty.
     std::function<void(const std::string&)> progress;
 };
 
