@@ -210,7 +210,7 @@ TEST(Adapt, CoarseLevelsCoarsenFirstAndKeepTheBoundaryAndConformity) {
         EXPECT_LT(distanceToPolyline(a, input), 1e-12);
         EXPECT_LT(distanceToPolyline(b, input), 1e-12);
     }
-    for (const core::Point2 corner :
+    for (const core::Point2& corner :
          {core::Point2(0.5, 0), core::Point2(1, 0), core::Point2(0, 1), core::Point2(0, 0.5)})
         EXPECT_TRUE(std::any_of(r.mesh.vertices.begin(), r.mesh.vertices.end(),
                                 [&](const core::Point2& p) { return (p - corner).norm() < 1e-12; }));

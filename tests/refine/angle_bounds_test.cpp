@@ -58,7 +58,7 @@ TEST(AngleBounds, LocalRoundsMatchWholeMeshRounds) {
         const double sx = anisotropic ? 0.5 : 1;
         core::TriMesh unit = testmesh::latticeSquare(40);
         const double h = 1.0 / 40;
-        for (const Point2 s : {Point2(0.2, 0.3), Point2(0.7, 0.2), Point2(0.5, 0.5), Point2(0.3, 0.8)}) {
+        for (const Point2& s : {Point2(0.2, 0.3), Point2(0.7, 0.2), Point2(0.5, 0.5), Point2(0.3, 0.8)}) {
             std::size_t best = 0;
             for (std::size_t v = 0; v < unit.vertices.size(); ++v)
                 if ((unit.vertices[v] - s).norm() < (unit.vertices[best] - s).norm()) best = v;

@@ -274,8 +274,9 @@ TEST(PslgDomain, SampleGraphsMeshAtTwentyEightDegrees) {
         for (std::size_t t = 0; t < r.mesh.triangles.size(); ++t)
             if (!r.mesh.triangleAttributes.empty()) areaOf[r.mesh.triangleAttributes[t]] += 0.5 * r.mesh.doubleArea(t);
         for (std::size_t f = 0; f < dom.faces().size(); ++f)
-            if (dom.faces()[f].region >= 0)
+            if (dom.faces()[f].region >= 0) {
                 EXPECT_NEAR(areaOf[dom.faceAttribute(int(f))], dom.faces()[f].area, 1e-9) << "face " << f;
+            }
     }
     const Domain dom = riemesh::core::readPoly(std::string(RIEMESH_TEST_DATA) + "/square_circle_points.poly");
     meshAt28(dom);
@@ -307,7 +308,7 @@ TEST(PslgDomain, SmallAnglesAtAVertexOfDegreeThree) {
 TEST(PslgDomain, FreePointVeryNearASegment) {
     // 1e-4 above the bottom side, right above the side's midpoint (where its first split falls):
     // the triangles between them are far smaller than the canvas cells, and must still be refined.
-    for (const Point2 p : {Point2(0.5, 1e-4), Point2(0.5, 1.1e-4), Point2(0.3, 1e-3)}) {
+    for (const Point2& p : {Point2(0.5, 1e-4), Point2(0.5, 1.1e-4), Point2(0.3, 1e-3)}) {
         PolyData d;
         d.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, p};
         d.segments = {{0, 1, 1}, {1, 2, 1}, {2, 3, 1}, {3, 0, 1}};

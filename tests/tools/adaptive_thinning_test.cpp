@@ -82,7 +82,7 @@ TEST(AdaptiveThinning, KeepsExactlyTheRequestedVerticesDelaunayAndCovering) {
         for (std::size_t n : {4u, 5u, 37u, 120u, 436u}) {
             const core::TriMesh m = bench::adaptiveThinningMesh(img, n);
             EXPECT_EQ(m.vertexCount(), n) << ch << " channels";
-            for (const core::Point2 corner :
+            for (const core::Point2& corner :
                  {core::Point2(0, 0), core::Point2(22, 0), core::Point2(0, 18), core::Point2(22, 18)})
                 EXPECT_NE(std::find(m.vertices.begin(), m.vertices.end(), corner), m.vertices.end());
             expectDelaunay(m);
