@@ -1,7 +1,7 @@
 #pragma once
 /// \file domain_incremental.hpp
-/// Private to refine: the domain mesher's incremental path (incremental_refinement.hpp) for a
-/// Euclidean or constant metric without Lloyd: no canvas.
+/// Private to refine: the domain mesher's incremental path (incremental_refinement.hpp) without
+/// Lloyd, for any metric (Euclidean, constant or varying): no canvas.
 
 #include "riemesh/core/domain.hpp"
 #include "riemesh/core/metric_field.hpp"
@@ -10,8 +10,7 @@
 
 namespace riemesh::refine {
 
-/// True when meshDomain takes the incremental path: no Lloyd, and no metric or a metric whose
-/// nodes all carry the same tensor.
+/// True when meshDomain takes the incremental path: no Lloyd (the metric does not matter).
 bool incrementalApplies(const core::MetricField* metric, const DomainMeshOptions& options);
 
 /// Refines incrementally with the bounds of `bounds` (refinementOptions and faceBounds of the

@@ -30,12 +30,29 @@ using KP = cdt2::K::Point_2;
 
 Point2 toPoint(const KP& p) { return {p.x(), p.y()}; }
 
-/// Circumcentre, circumradius, radius-edge ratio and size figures of a triangle (Euclidean,
-/// in mapped coordinates).
+/// The upper Cholesky factor R of an SPD tensor T (R^T R = T, det R > 0): Euclidean lengths
+/// after the map by R are T-lengths, and orientations are kept. Default: the identity.
+struct Cholesky {
+    double r11 = 1, r12 = 0, r22 = 1;
+    Cholesky() = default;
+    explicit Cholesky(const Tensor2& t) : r11(std::sqrt(t.m11)), r12(t.m12 / r11), r22(std::sqrt(t.m22 - r12 * r12)) {}
+    Point2 apply(const Point2& p) const { return {r11 * p.x() + r12 * p.y(), r22 * p.y()}; }
+    Point2 invert(const Point2& q) const {
+        const double y = q.y() / r22;
+        return {(q.x() - r12 * y) / r11, y};
+    }
+    double det() const { return r11 * r22; }
+};
+
+/// Circumcentre, circumradius, radius-edge ratio and size figures of a triangle (Euclidean in
+/// the coordinates of `local`; centre and area are given back in mapped coordinates).
 struct Figures {
     Point2 centre{0, 0};
     double radius = 0, ratio = 0, longest = 0, area = 0;  ///< area: mapped, units^2
     int shortest = 0;                                     ///< the shortest edge joins corners k and k + 1
+    int longestEdge = 0;                                  ///< the longest edge joins corners k and k + 1
+    Cholesky local;                                       ///< the triangle's metric in mapped coordinates
+    Tensor2 tensor;                                       ///< ... as a tensor (identity without a field)
     bool valid = false;
 };
 
@@ -51,6 +68,7 @@ Figures figuresOf(const Point2& a, const Point2& b, const Point2& c) {
     const double l[3] = {u.norm(), (c - b).norm(), v.norm()};  // edges ab, bc, ca
     const int k = l[0] <= l[1] ? (l[0] <= l[2] ? 0 : 2) : (l[1] <= l[2] ? 1 : 2);
     f.shortest = k;
+    f.longestEdge = l[0] >= l[1] ? (l[0] >= l[2] ? 0 : 2) : (l[1] >= l[2] ? 1 : 2);
     f.ratio = f.radius / l[k];
     f.longest = std::max({l[0], l[1], l[2]});
     f.area = 0.5 * det;
@@ -62,6 +80,7 @@ Figures figuresOf(const Point2& a, const Point2& b, const Point2& c) {
 struct BadEntry {
     double key = 0;
     VH a, b, c;
+    int tries = 0;  ///< times its Steiner point was rejected and the triangle survived the splits
     bool operator<(const BadEntry& o) const { return key < o.key; }
 };
 
@@ -80,7 +99,10 @@ public:
 private:
     const core::Domain& dom_;
     const IncrementalRefinementOptions& opt_;
-    Tensor2 map_, unmap_;  ///< A = M0^{1/2} and its inverse
+    Tensor2 map_, unmap_;  ///< A = M0^{1/2} (with a field: Mbar^{1/2}) and its inverse
+    const core::MetricField* field_ = nullptr;
+    double tiny_ = 0;              ///< with a field: triangles with a mapped edge below this are left alone
+    std::vector<Tensor2> tensor_;  ///< with a field: per point, its tensor in mapped coordinates
     double detMap_ = 1;
     double offConstant_ = 0;
     CDT cdt_;
@@ -96,6 +118,15 @@ private:
     void buildAngles();
     void triangulateInput();
     int addPoint(const MeshPoint& p);
+    Tensor2 mappedTensor(const Point2& p) const;
+    Figures measure(VH a, VH b, VH c) const;
+    Figures measure(FH f) const { return measure(f->vertex(0), f->vertex(1), f->vertex(2)); }
+    Tensor2 tensorOf(VH v) const { return tensor_[std::size_t(v->info())]; }
+    bool inDiametral(VH a, VH b, const Point2& p) const;
+    double metricMiddle(VH a, VH b, double ta, double tb) const;
+    Point2 steinerPoint(FH f, const Figures& g);
+    bool wantsFlip(FH f, int i) const;
+    void metricFlips();
     double sizeKey(FH f, const Figures& g) const;
     double key(FH f, const Figures& g, bool* exempt) const;
     bool touchesApex(FH f) const;
@@ -106,6 +137,10 @@ private:
     int segmentOf(VH a, VH b) const;
     bool splitSubsegment(const SplitEntry& e);
     void refineTriangle(const BadEntry& e, FH f);
+    void refineTriangleInField(const BadEntry& e, FH f, const Figures& g);
+    void reject(const BadEntry& e, const std::vector<SplitEntry>& forced);
+    std::vector<FH> metricCavity(const Point2& s, FH start, const Tensor2& m) const;
+    void legalize(VH v);
     FH walk(FH f, const KP& to, CDT::Edge& crossed) const;
     void labelAroundSplit(VH v, VH v1, VH v2, int left, int right);
     IncrementalRefinementResult result(RefinementStop stop);
@@ -118,8 +153,16 @@ Refiner::Refiner(const core::Domain& d, const IncrementalRefinementOptions& o) :
     if (!(o.maxCircumradius > 0)) throw InputError("refinement: the size bound must be positive");
     if (!(o.maxEdgeLength > 0)) throw InputError("refinement: the edge length bound must be positive");
     if (o.maxPoints < 3) throw InputError("refinement: the point budget must be at least 3");
-    if (!o.metric.isSPD()) throw InputError("refinement: the metric tensor is not SPD");
-    map_ = o.metric.sqrt();
+    field_ = o.field;
+    Tensor2 m0 = o.metric;
+    if (field_) {
+        double s11 = 0, s12 = 0, s22 = 0;
+        for (const Tensor2& t : field_->tensors().data()) s11 += t.m11, s12 += t.m12, s22 += t.m22;
+        const double n = double(field_->tensors().data().size());
+        m0 = Tensor2(s11 / n, s12 / n, s22 / n);
+    }
+    if (!m0.isSPD()) throw InputError("refinement: the metric tensor is not SPD");
+    map_ = m0.sqrt();
     unmap_ = map_.inverse();
     detMap_ = map_.det();
     // Ungor's off-centre: on the bisector of the shortest edge e at 0.475 cot(theta / 2) |e| from
@@ -127,10 +170,24 @@ Refiner::Refiner(const core::Domain& d, const IncrementalRefinementOptions& o) :
     const double theta = std::asin(std::min(1.0, 0.5 / o.maxRadiusEdge));
     offConstant_ = o.offCentres ? 0.475 / std::tan(0.5 * theta) : 0.0;
     for (const Point2& p : d.vertices()) mapped_.push_back(map_.apply(p));
+    if (field_) {
+        // Far below any size a metric asks for: a guard against a cascade into round-off.
+        const core::Box2 box = d.bounds();
+        tiny_ = 1e-9 * (map_.apply(box.max) - map_.apply(box.min)).norm();
+    }
     buildAngles();
 }
 
-/// Small angles and shell ends, measured in M0 (in mapped coordinates).
+/// The field's tensor at a physical point, in mapped coordinates: |U x|_M for x mapped, U = A^{-1}
+/// (symmetric).
+Tensor2 Refiner::mappedTensor(const Point2& p) const {
+    const Tensor2 m = field_->at(p);
+    const Point2 u1(unmap_.m11, unmap_.m12), u2(unmap_.m12, unmap_.m22);
+    return Tensor2(m.quad(u1), m.dot(u1, u2), m.quad(u2));
+}
+
+/// Small angles and shell ends, measured in M0 (in mapped coordinates; with a field, in the
+/// field's tensor at the apex: a right angle of the domain can be acute in the metric).
 void Refiner::buildAngles() {
     const auto& segs = dom_.segments();
     shellEnd_.assign(segs.size(), {0, 0});
@@ -141,7 +198,8 @@ void Refiner::buildAngles() {
             return mapped_[std::size_t(segs[std::size_t(s)].a == v ? segs[std::size_t(s)].b : segs[std::size_t(s)].a)] -
                    mapped_[std::size_t(v)];
         };
-        const Point2 f = away(a.from), t = away(a.to);
+        const Cholesky r = field_ ? Cholesky(mappedTensor(dom_.vertices()[std::size_t(v)])) : Cholesky();
+        const Point2 f = r.apply(away(a.from)), t = r.apply(away(a.to));
         double deg = std::atan2(f.x() * t.y() - f.y() * t.x(), f.dot(t)) * 180.0 / std::numbers::pi;
         if (deg <= 0) deg += 360;
         if (deg < opt_.shellAngleDeg)
@@ -155,7 +213,43 @@ void Refiner::buildAngles() {
 
 int Refiner::addPoint(const MeshPoint& p) {
     points_.push_back(p);
+    if (field_) tensor_.push_back(mappedTensor(p.position));
     return int(points_.size()) - 1;
+}
+
+/// The figures of triangle (a, b, c) in mapped coordinates: Euclidean without a field, else in
+/// the mean of the corner tensors (measured after the map by its Cholesky factor).
+Figures Refiner::measure(VH a, VH b, VH c) const {
+    const Point2 pa = toPoint(a->point()), pb = toPoint(b->point()), pc = toPoint(c->point());
+    if (!field_) return figuresOf(pa, pb, pc);
+    const Tensor2 t = (tensorOf(a) + tensorOf(b) + tensorOf(c)) * (1.0 / 3);
+    const Cholesky r(t);
+    Figures g = figuresOf(r.apply(pa), r.apply(pb), r.apply(pc));
+    g.tensor = t;
+    g.centre = r.invert(g.centre);
+    g.area /= r.det();
+    g.local = r;
+    return g;
+}
+
+/// True when p lies strictly inside the diametral circle of (a, b) (with a field: the diametral
+/// ellipse in the mean of the two end tensors).
+bool Refiner::inDiametral(VH a, VH b, const Point2& p) const {
+    const Point2 u = toPoint(a->point()) - p, w = toPoint(b->point()) - p;
+    if (!field_) return u.dot(w) < 0;
+    return (tensorOf(a) + tensorOf(b)).dot(u, w) < 0;
+}
+
+/// The parameter of the middle of the subsegment from a (at ta) to b (at tb > ta): with a field, where half
+/// its metric length lies on either side, the length density taken linear between its ends
+/// (clamped to the middle half); without one, (ta + tb) / 2.
+double Refiner::metricMiddle(VH a, VH b, double ta, double tb) const {
+    if (!field_) return 0.5 * (ta + tb);
+    const Point2 d = toPoint(b->point()) - toPoint(a->point());
+    const double la = std::sqrt(tensorOf(a).quad(d)), lb = std::sqrt(tensorOf(b).quad(d));
+    double w = 0.5;
+    if (std::abs(lb - la) > 1e-9 * (la + lb)) w = (std::sqrt(0.5 * (la * la + lb * lb)) - la) / (lb - la);
+    return ta + std::clamp(w, 0.25, 0.75) * (tb - ta);
 }
 
 void Refiner::triangulateInput() {
@@ -177,13 +271,13 @@ void Refiner::triangulateInput() {
         subs.push_back(SubCurve{int(s), sg.a, sg.b, 0, 1});
     }
     cdt2::markFaces(cdt_, dom_, subs, handle);
+    if (field_) metricFlips();
     for (auto e = cdt_.finite_edges_begin(); e != cdt_.finite_edges_end(); ++e)
         if (cdt_.is_constrained(*e))
             splits_.push_back({e->first->vertex(CDT::ccw(e->second)), e->first->vertex(CDT::cw(e->second)), false});
     for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
         if (f->info() < 0) continue;
-        const Figures g =
-            figuresOf(toPoint(f->vertex(0)->point()), toPoint(f->vertex(1)->point()), toPoint(f->vertex(2)->point()));
+        const Figures g = measure(f);
         const double k = key(f, g, nullptr);
         if (k > 1) bad_.push({k, f->vertex(0), f->vertex(1), f->vertex(2)});
     }
@@ -239,7 +333,8 @@ bool Refiner::protectedSub(VH a, VH b) const {
         std::swap(v, x);
     }
     const int s = segmentOf(v, x);
-    const double len = (toPoint(x->point()) - toPoint(v->point())).norm();
+    const Cholesky r = field_ ? Cholesky(tensorOf(v)) : Cholesky();
+    const double len = r.apply(toPoint(x->point()) - toPoint(v->point())).norm();
     bool paired = false;
     auto ec = cdt_.incident_edges(v), done = ec;
     do {
@@ -249,7 +344,7 @@ bool Refiner::protectedSub(VH a, VH b) const {
         if (y == x || cdt_.is_infinite(y)) continue;
         if (!smallPairs_.count(undirectedEdgeKey(s, segmentOf(v, y)))) continue;
         paired = true;
-        if (1.001 * (toPoint(y->point()) - toPoint(v->point())).norm() < len) return false;
+        if (1.001 * r.apply(toPoint(y->point()) - toPoint(v->point())).norm() < len) return false;
     } while (++ec != done);
     return paired;
 }
@@ -258,8 +353,7 @@ void Refiner::enqueueAround(VH v) {
     auto fc = cdt_.incident_faces(v), done = fc;
     do {
         if (cdt_.is_infinite(fc) || fc->info() < 0) continue;
-        const Figures g = figuresOf(toPoint(fc->vertex(0)->point()), toPoint(fc->vertex(1)->point()),
-                                    toPoint(fc->vertex(2)->point()));
+        const Figures g = measure(fc);
         const double k = key(fc, g, nullptr);
         if (k > 1) bad_.push({k, fc->vertex(0), fc->vertex(1), fc->vertex(2)});
     } while (++fc != done);
@@ -269,11 +363,10 @@ void Refiner::enqueueAround(VH v) {
 /// True when the apex of a domain triangle on either side of edge (f, i) lies strictly inside
 /// the edge's diametral circle.
 bool Refiner::encroachedNow(FH f, int i) const {
-    const Point2 a = toPoint(f->vertex(CDT::ccw(i))->point()), b = toPoint(f->vertex(CDT::cw(i))->point());
+    const VH a = f->vertex(CDT::ccw(i)), b = f->vertex(CDT::cw(i));
     auto inside = [&](FH g, int j) {
         if (cdt_.is_infinite(g) || g->info() < 0) return false;
-        const Point2 p = toPoint(g->vertex(j)->point());
-        return (a - p).dot(b - p) < 0;
+        return inDiametral(a, b, toPoint(g->vertex(j)->point()));
     };
     return inside(f, i) || inside(f->neighbor(i), cdt_.mirror_index(f, i));
 }
@@ -322,13 +415,14 @@ bool Refiner::splitSubsegment(const SplitEntry& e) {
     if (!cdt_.is_edge(e.a, e.b, f, i) || !f->is_constrained(i)) return false;
     if (!e.forced && (!encroachedNow(f, i) || protectedSub(e.a, e.b))) return false;
     const int s = segmentOf(e.a, e.b);
-    double ta = place(e.a, s).second, tb = place(e.b, s).second;
-    if (ta > tb) std::swap(ta, tb);
+    VH lo = e.a, hi = e.b;
+    if (place(lo, s).second > place(hi, s).second) std::swap(lo, hi);
+    const double ta = place(lo, s).second, tb = place(hi, s).second;
     const auto& sg = dom_.segments()[std::size_t(s)];
     const Point2 ma = mapped_[std::size_t(sg.a)], mb = mapped_[std::size_t(sg.b)];
     const double len = (mb - ma).norm();
     const bool shellA = shellEnd_[std::size_t(s)][0] && ta == 0, shellB = shellEnd_[std::size_t(s)][1] && tb == 1;
-    double t = 0.5 * (ta + tb);
+    double t = metricMiddle(lo, hi, ta, tb);
     if (shellA != shellB) {
         // The power of two p with 1.5 p <= |sub| < 3 p, measured from the shell end.
         const double p = std::exp2(std::floor(std::log2((tb - ta) * len / 1.5)));
@@ -340,9 +434,11 @@ bool Refiner::splitSubsegment(const SplitEntry& e) {
     if (!(t > ta && t < tb) || q == toPoint(e.a->point()) || q == toPoint(e.b->point())) return false;
     const VH v1 = f->vertex(CDT::ccw(i)), v2 = f->vertex(CDT::cw(i));
     const int left = f->info(), right = f->neighbor(i)->info();
-    const VH v = cdt_.insert(KP(q.x(), q.y()), CDT::EDGE, f, i);
+    const KP kq(q.x(), q.y());
+    const VH v = field_ ? cdt_.Ctr::insert(kq, CDT::EDGE, f, i) : cdt_.insert(kq, CDT::EDGE, f, i);
     v->info() = addPoint(MeshPoint{pa + t * (pb - pa), PointKind::Segment, s, t});
     labelAroundSplit(v, v1, v2, left, right);
+    if (field_) legalize(v);
     ++stats_.segmentSplits;
     splits_.push_back({v, v1, false});
     splits_.push_back({v, v2, false});
@@ -387,22 +483,42 @@ FH Refiner::walk(FH f, const KP& to, CDT::Edge& crossed) const {
     return FH();
 }
 
-/// Inserts the Steiner point of a bad triangle, or splits what it encroaches.
+/// The Steiner point of bad triangle f (mapped coordinates): its circumcentre, or the off-centre
+/// on the bisector of its shortest edge when that is nearer to the edge (both in its metric).
+Point2 Refiner::steinerPoint(FH f, const Figures& g) {
+    if (!(offConstant_ > 0)) return g.centre;
+    const Cholesky& r = g.local;
+    const Point2 pp = r.apply(toPoint(f->vertex(g.shortest)->point()));
+    const Point2 pq = r.apply(toPoint(f->vertex((g.shortest + 1) % 3)->point()));
+    const Point2 m = 0.5 * (pp + pq), c = r.apply(g.centre);
+    const double dc = (c - m).norm(), h = offConstant_ * (pq - pp).norm();
+    if (!(h < dc)) return g.centre;
+    ++stats_.offCentres;
+    return r.invert(m + (h / dc) * (c - m));
+}
+
+/// Rejects a Steiner point (splits what it encroaches) and queues its triangle again when
+/// something was split (with a field at most 4 times; then the triangle is dropped).
+void Refiner::reject(const BadEntry& e, const std::vector<SplitEntry>& forced) {
+    ++stats_.rejected;
+    bool any = false;
+    for (const SplitEntry& x : forced) any = splitSubsegment(x) || any;
+    BadEntry again = e;
+    ++again.tries;
+    if (any && (!field_ || again.tries <= 4))
+        bad_.push(again);
+    else
+        ++stats_.skipped;
+}
+
+/// Inserts the Steiner point of a bad triangle, or splits what it encroaches (constant metric:
+/// the CDT is Delaunay in it, and its conflict zone is the cavity).
 void Refiner::refineTriangle(const BadEntry& e, FH f) {
-    const Figures g = figuresOf(toPoint(e.a->point()), toPoint(e.b->point()), toPoint(e.c->point()));
+    const Figures g = measure(f);
     if (key(f, g, nullptr) <= 1) return;
+    if (field_) return refineTriangleInField(e, f, g);
     const bool sizeBad = sizeKey(f, g) > 1;
-    Point2 s = g.centre;
-    if (offConstant_ > 0) {
-        const VH p = f->vertex(g.shortest), q = f->vertex((g.shortest + 1) % 3);
-        const Point2 pp = toPoint(p->point()), pq = toPoint(q->point());
-        const Point2 m = 0.5 * (pp + pq);
-        const double dc = (g.centre - m).norm(), h = offConstant_ * (pq - pp).norm();
-        if (h < dc) {
-            s = m + (h / dc) * (g.centre - m);
-            ++stats_.offCentres;
-        }
-    }
+    const Point2 s = steinerPoint(f, g);
     const KP sp(s.x(), s.y());
     CDT::Edge crossed;
     std::vector<SplitEntry> forced;
@@ -426,23 +542,11 @@ void Refiner::refineTriangle(const BadEntry& e, FH f) {
                 if (!b.first->is_constrained(b.second)) continue;
                 const VH ea = b.first->vertex(CDT::ccw(b.second)), eb = b.first->vertex(CDT::cw(b.second));
                 if (!sizeBad && protectedSub(ea, eb)) continue;
-                const Point2 a = toPoint(b.first->vertex(CDT::ccw(b.second))->point());
-                const Point2 c = toPoint(b.first->vertex(CDT::cw(b.second))->point());
-                if ((a - s).dot(c - s) < 0)
-                    forced.push_back({b.first->vertex(CDT::ccw(b.second)), b.first->vertex(CDT::cw(b.second)), true});
+                if (inDiametral(ea, eb, s)) forced.push_back({ea, eb, true});
             }
         }
     }
-    if (!forced.empty()) {
-        ++stats_.rejected;
-        bool any = false;
-        for (const SplitEntry& x : forced) any = splitSubsegment(x) || any;
-        if (any)
-            bad_.push(e);
-        else
-            ++stats_.skipped;
-        return;
-    }
+    if (!forced.empty()) return reject(e, forced);
     const int region = f->info();
     const VH v = cdt_.star_hole(sp, boundary.begin(), boundary.end(), zone.begin(), zone.end());
     v->info() = addPoint(MeshPoint{unmap_.apply(s), PointKind::Interior, -1, 0});
@@ -451,6 +555,144 @@ void Refiner::refineTriangle(const BadEntry& e, FH f) {
     while (++fc != done);
     ++stats_.steinerPoints;
     enqueueAround(v);
+}
+
+/// With a field: the faces around s whose circumellipse in metric m holds s (a search from
+/// `start` across unconstrained edges, at most 256 faces), the anisotropic cavity of s. It decides
+/// which subsegments s encroaches and which vertices it would crowd; the insertion itself is
+/// Lawson's (legalize()), which keeps the triangulation valid whatever the metric.
+std::vector<FH> Refiner::metricCavity(const Point2& s, FH start, const Tensor2& m) const {
+    std::vector<FH> faces{start};
+    for (std::size_t k = 0; k < faces.size() && faces.size() < 256; ++k)
+        for (int j = 0; j < 3; ++j) {
+            const FH n = faces[k]->neighbor(j);
+            if (faces[k]->is_constrained(j) || cdt_.is_infinite(n) || n->info() < 0) continue;
+            if (std::find(faces.begin(), faces.end(), n) != faces.end()) continue;
+            const Point2 a = toPoint(n->vertex(0)->point()), b = toPoint(n->vertex(1)->point());
+            const Point2 c = toPoint(n->vertex(2)->point());
+            if (core::internal::metricInCircle(a, b, c, s, m).sign() == core::internal::Sign::Positive)
+                faces.push_back(n);
+        }
+    return faces;
+}
+
+/// refineTriangle with a field (see the file comment): the Steiner point in the triangle's
+/// metric, or the middle of its longest edge when it was rejected before or would crowd a vertex.
+void Refiner::refineTriangleInField(const BadEntry& e, FH f, const Figures& g) {
+    {
+        const Point2 p0 = toPoint(f->vertex(0)->point()), p1 = toPoint(f->vertex(1)->point());
+        const Point2 p2 = toPoint(f->vertex(2)->point());
+        if (std::min({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()}) < tiny_) return void(++stats_.skipped);
+    }
+    const bool sizeBad = sizeKey(f, g) > 1;
+    const VH p = f->vertex(g.longestEdge), q = f->vertex((g.longestEdge + 1) % 3);
+    const bool longestConstrained = f->is_constrained((g.longestEdge + 2) % 3);
+    bool bisect = e.tries > 0;
+    std::vector<SplitEntry> forced;
+    if (bisect && longestConstrained) return reject(e, {{p, q, true}});
+    Point2 s = bisect ? 0.5 * (toPoint(p->point()) + toPoint(q->point())) : steinerPoint(f, g);
+    while (true) {
+        const KP sp(s.x(), s.y());
+        CDT::Edge crossed;
+        const FH at = walk(f, sp, crossed);
+        if (at == FH()) {
+            if (crossed.first == FH()) return void(++stats_.skipped);
+            return reject(e, {{crossed.first->vertex(CDT::ccw(crossed.second)),
+                               crossed.first->vertex(CDT::cw(crossed.second)), true}});
+        }
+        CDT::Locate_type lt;
+        int li = 0;
+        const FH loc = cdt_.locate(sp, lt, li, at);
+        if (lt == CDT::VERTEX) return void(++stats_.skipped);
+        if (lt == CDT::EDGE && loc->is_constrained(li))
+            return reject(e, {{loc->vertex(CDT::ccw(li)), loc->vertex(CDT::cw(li)), true}});
+        const std::vector<FH> cavity = metricCavity(s, loc, g.tensor);
+        bool crowd = false;
+        const double own = std::min({g.local.apply(toPoint(f->vertex(0)->point()) - s).norm(),
+                                     g.local.apply(toPoint(f->vertex(1)->point()) - s).norm(),
+                                     g.local.apply(toPoint(f->vertex(2)->point()) - s).norm()});
+        for (const FH c : cavity)
+            for (int j = 0; j < 3; ++j) {
+                crowd = crowd || g.local.apply(toPoint(c->vertex(j)->point()) - s).norm() < 0.5 * own;
+                if (!c->is_constrained(j)) continue;
+                const VH ea = c->vertex(CDT::ccw(j)), eb = c->vertex(CDT::cw(j));
+                if ((sizeBad || !protectedSub(ea, eb)) && inDiametral(ea, eb, s)) forced.push_back({ea, eb, true});
+            }
+        if (!forced.empty()) return reject(e, forced);
+        if (crowd && !bisect) {
+            ++stats_.edgeSplits;
+            bisect = true;
+            if (longestConstrained) return reject(e, {{p, q, true}});
+            s = 0.5 * (toPoint(p->point()) + toPoint(q->point()));
+            continue;
+        }
+        const int region = f->info();
+        const VH v = cdt_.Ctr::insert(sp, lt, loc, li);
+        v->info() = addPoint(MeshPoint{unmap_.apply(s), PointKind::Interior, -1, 0});
+        auto fc = cdt_.incident_faces(v), done = fc;
+        do fc->info() = region;
+        while (++fc != done);
+        legalize(v);
+        ++stats_.steinerPoints;
+        return enqueueAround(v);
+    }
+}
+
+/// Lawson flips toward the metric Delaunay criterion of the edges opposite a new vertex v (at
+/// most 64): each flip makes two new edges opposite v to test.
+void Refiner::legalize(VH v) {
+    std::vector<FH> stack;
+    auto fc = cdt_.incident_faces(v), done = fc;
+    do stack.push_back(fc);
+    while (++fc != done);
+    for (int flips = 0; !stack.empty() && flips < 64;) {
+        FH f = stack.back();
+        stack.pop_back();
+        if (!f->has_vertex(v)) continue;
+        const int i = f->index(v);
+        if (!wantsFlip(f, i)) continue;
+        const FH n = f->neighbor(i);
+        cdt_.flip(f, i);
+        ++flips;
+        ++stats_.flips;
+        stack.push_back(f);
+        stack.push_back(n);
+    }
+}
+
+/// The edge opposite corner i of f flips toward the metric Delaunay criterion: an unconstrained
+/// edge inside the domain whose quad is strictly convex, the fourth vertex strictly inside the
+/// circumellipse of f in the mean of the four vertex tensors.
+bool Refiner::wantsFlip(FH f, int i) const {
+    const FH n = f->neighbor(i);
+    if (f->info() < 0 || cdt_.is_infinite(f) || cdt_.is_infinite(n) || n->info() < 0 || f->is_constrained(i))
+        return false;
+    const VH va = f->vertex(i), vb = f->vertex(CDT::ccw(i)), vc = f->vertex(CDT::cw(i));
+    const VH vd = n->vertex(cdt_.mirror_index(f, i));
+    const Point2 a = toPoint(va->point()), b = toPoint(vb->point()), c = toPoint(vc->point()), d = toPoint(vd->point());
+    if (core::orient2d(a, b, d) <= 0 || core::orient2d(d, c, a) <= 0) return false;
+    const Tensor2 m = (tensorOf(va) + tensorOf(vb) + tensorOf(vc) + tensorOf(vd)) * 0.25;
+    return core::internal::metricInCircle(a, b, c, d, m).sign() == core::internal::Sign::Positive;
+}
+
+/// Lawson flips of the output toward the metric Delaunay criterion, at most
+/// maxFlipsPerTriangle per triangle (a varying metric has no Delaunay triangulation to reach).
+void Refiner::metricFlips() {
+    std::vector<std::pair<FH, int>> stack;
+    for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f)
+        if (f->info() >= 0)
+            for (int i = 0; i < 3; ++i) stack.push_back({f, i});
+    const double budget = opt_.maxFlipsPerTriangle * double(stack.size() / 3);
+    for (double flips = 0; !stack.empty() && flips < budget;) {
+        auto [f, i] = stack.back();
+        stack.pop_back();
+        if (!wantsFlip(f, i)) continue;
+        FH n = f->neighbor(i);
+        cdt_.flip(f, i);
+        ++stats_.flips;
+        ++flips;
+        for (int k = 0; k < 3; ++k) stack.insert(stack.end(), {{f, k}, {n, k}});
+    }
 }
 
 IncrementalRefinementResult Refiner::run() {
@@ -483,22 +725,24 @@ IncrementalRefinementResult Refiner::run() {
 }
 
 IncrementalRefinementResult Refiner::result(RefinementStop stop) {
+    // The bounds are judged on the refined triangulation, before the flips change it.
+    std::size_t left = 0;
+    for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f)
+        if (f->info() >= 0) left += key(f, measure(f), nullptr) > 1;
+    if (field_) metricFlips();
     IncrementalRefinementResult r;
     r.stats = stats_;
     core::TriMesh& m = r.mesh;
     m.vertices.reserve(points_.size());
     for (const MeshPoint& p : points_) m.vertices.push_back(p.position);
     const bool regions = !dom_.data().regions.empty();
-    std::size_t left = 0;
     for (auto f = cdt_.finite_faces_begin(); f != cdt_.finite_faces_end(); ++f) {
         if (f->info() < 0) continue;
         m.triangles.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
         r.triangleFaces.push_back(f->info());
         if (regions) m.triangleAttributes.push_back(dom_.faceAttribute(f->info()));
-        const Figures g =
-            figuresOf(toPoint(f->vertex(0)->point()), toPoint(f->vertex(1)->point()), toPoint(f->vertex(2)->point()));
         bool ex = false;
-        left += key(f, g, &ex) > 1;
+        key(f, measure(f), &ex);
         r.stats.exemptTriangles += ex;
         r.nearSmallAngle.push_back(touchesApex(f));
     }

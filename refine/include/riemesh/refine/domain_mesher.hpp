@@ -3,10 +3,11 @@
 /// The planar domain meshing pipeline: a `.poly` domain and an optional metric in,
 /// an exactly conforming quality mesh out.
 ///
-/// Without Lloyd, and with no metric or a metric whose nodes all carry one tensor, steps 1 and 2
-/// are the incremental refinement of incremental_refinement.hpp instead: one constrained
-/// Delaunay triangulation kept across the run, no canvas (DomainMeshResult::canvas stays empty,
-/// refinement.rounds is 0), nearSmallAngle = the triangles with a corner at a small-angle apex.
+/// Without Lloyd (whatever the metric: none, constant or varying), steps 1 and 2 are the
+/// incremental refinement of incremental_refinement.hpp instead: one constrained Delaunay
+/// triangulation kept across the run, the metric looked up once per inserted point, no canvas
+/// (DomainMeshResult::canvas stays empty, refinement.rounds is 0), nearSmallAngle = the
+/// triangles with a corner at a small-angle apex. The canvas steps below serve Lloyd.
 /// 1. Canvas (domain_canvas.hpp): a grid over the domain with the metric sampled on it.
 /// 2. Ruppert-style refinement on the canvas (delaunay_refinement.hpp) to the radius-edge bound
 ///    rho* (or min angle) and the size bound.

@@ -42,8 +42,26 @@
 /// in M0, every segment is a union of mesh edges and every triangle lies inside the domain,
 /// counter-clockwise. Termination near small angles is observed, not proved: the point budget
 /// stops a run that would not end.
+///
+/// Varying metric (IncrementalRefinementOptions::field): the same run, with the CDT built in the
+/// map A = Mbar^{1/2} of the field's mean tensor Mbar, and every figure measured in the metric:
+/// each point caches the field's tensor at it once, when it is inserted; a triangle is measured
+/// (rho, circumradius, longest edge, Steiner point: circumcentre or off-centre) in the mean T of
+/// its three corner tensors, where the constant-metric formulas are exact after the map by the
+/// Cholesky factor of T; a vertex encroaches a subsegment when it lies inside the subsegment's
+/// diametral ellipse in the mean of its two end tensors; a subsegment splits at its metric
+/// middle (the length density interpolated linearly between its ends) or on the shells. The CDT
+/// is Delaunay in Mbar, not in the local metric, so a Steiner point can land next to a vertex
+/// that T does not see from the triangle: when a cavity vertex lies nearer to it (in T) than half
+/// its distance to the triangle's corners, the triangle's longest edge is split at its middle
+/// instead (IncrementalRefinementStats::edgeSplits). After the refinement, Lawson flips toward
+/// the metric Delaunay criterion (conforming_triangulation.hpp's, in the mean of the four vertex
+/// tensors) give the output its connectivity. The guarantee above then holds in each
+/// triangle's T at the time it was last measured, before the flips; flips only replace a pair of
+/// triangles by a pair that is Delaunay in their metric.
 
 #include "riemesh/core/domain.hpp"
+#include "riemesh/core/metric_field.hpp"
 #include "riemesh/core/tensor.hpp"
 #include "riemesh/core/trimesh.hpp"
 #include "riemesh/refine/boundary_sampling.hpp"
@@ -68,8 +86,13 @@ struct IncrementalRefinementOptions {
     std::vector<double> faceMaxCircumradius;
     /// Per domain face: largest triangle area, physical units^2 (<= 0: none).
     std::vector<double> faceMaxArea;
-    /// The constant metric M0 (SPD; identity = Euclidean).
+    /// The constant metric M0 (SPD; identity = Euclidean); ignored when `field` is set.
     core::Tensor2 metric = core::Tensor2::identity();
+    /// A varying metric (nullptr: the constant `metric`; see the file comment). Must cover the
+    /// domain (refine::requireMetricCovers) and outlive the call.
+    const core::MetricField* field = nullptr;
+    /// With a field: cap on the output's metric Delaunay flips, per triangle (flips).
+    double maxFlipsPerTriangle = 20;
     std::size_t maxPoints = 5'000'000;  ///< point budget (points)
     bool offCentres = true;             ///< Ungor's off-centres (false: circumcentres only)
     double smallAngleDeg = 60;          ///< input angles below this are small (degrees, in M0)
@@ -88,6 +111,8 @@ struct IncrementalRefinementStats {
     std::size_t exemptTriangles = 0;  ///< output triangles above rho* with a corner at a small-angle apex
     std::size_t skipped = 0;          ///< Steiner points that fell on an existing vertex (dropped)
     std::size_t queuePeak = 0;        ///< largest bad-triangle queue (entries)
+    std::size_t edgeSplits = 0;       ///< with a field: Steiner points replaced by a longest-edge middle
+    std::size_t flips = 0;            ///< with a field: metric Delaunay flips of the output
 };
 
 struct IncrementalRefinementResult {
