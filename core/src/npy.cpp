@@ -9,7 +9,9 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <memory>
 #include <sstream>
+#include <type_traits>
 
 namespace riemesh::core {
 
@@ -126,6 +128,10 @@ TypeInfo typeOf(const std::string& descr, const std::string& source) {
 template <class T>
 void decode(const char* p, std::size_t n, std::vector<double>& out) {
     out.resize(n);
+    if constexpr (std::is_same_v<T, double> && std::endian::native == std::endian::little) {
+        std::memcpy(out.data(), p, n * sizeof(double));  // <f8 on a little-endian host: the bytes as they are
+        return;
+    }
     for (std::size_t i = 0; i < n; ++i) {
         T v;
         std::memcpy(&v, p + i * sizeof(T), sizeof(T));
@@ -197,11 +203,15 @@ NpyArray parseNpy(std::string_view bytes, const std::string& source) {
 }
 
 NpyArray readNpy(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) throw InputError(path + ": cannot open file");
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) throw InputError(path + ": read error");
-    return parseNpy(bytes, path);
+    // One read of the whole file (a character iterator costs about 10 ns a byte).
+    const std::streamoff size = in.tellg();
+    if (size < 0) throw InputError(path + ": read error");
+    const std::unique_ptr<char[]> bytes(new char[std::size_t(size)]);  // not zeroed: read over at once
+    in.seekg(0);
+    if (!in.read(bytes.get(), size)) throw InputError(path + ": read error");
+    return parseNpy(std::string_view(bytes.get(), std::size_t(size)), path);
 }
 
 namespace {

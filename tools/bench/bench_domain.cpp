@@ -24,6 +24,9 @@
 //   triangles, CGAL matched as above; the memory each adds is measured in a forked child.
 // - BM_LetterMillion: samples/letter_a.poly at 28 degrees and about one million triangles:
 //   seconds and the peak of a forked child.
+// - BM_AnisotropicRefinement/S: the refinement alone (no canvas, no steps) of the unit square in
+//   the benchmark metric on 801 x 801 nodes at size S / 1000 (200: about 65k triangles, the
+//   start of the size-0.2 recipe; 63: about 650k): triangles, unit-edge share, us_per_tri.
 // Run one benchmark per process for a meaningful peak: --benchmark_filter=BM_EuclideanHoles
 
 #include "bench_memory.hpp"
@@ -268,6 +271,29 @@ void BM_AnisotropicSquare(benchmark::State& state) {
     state.counters["peak_MB"] = peakMB();
 }
 BENCHMARK(BM_AnisotropicSquare)->Arg(0)->Arg(6)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_AnisotropicRefinement(benchmark::State& state) {
+    const core::Domain dom = unitSquare();
+    const core::MetricField metric = issueMetric(801);
+    refine::DomainMeshOptions o;
+    o.targetEdge = double(state.range(0)) / 1000;
+    refine::DomainMeshResult r;
+    for (auto _ : state) {
+        r = refine::meshDomain(dom, &metric, o);
+        benchmark::DoNotOptimize(r.mesh.triangles.data());
+    }
+    core::QualityOptions qo;
+    qo.targetLength = o.targetEdge;
+    const auto q = core::measureQuality(r.mesh, &metric, qo);
+    state.counters["tri"] = double(r.mesh.triangles.size());
+    state.counters["ideal_tri"] = r.idealTriangles;
+    state.counters["unit_edges_%"] = 100 * q.shareEdgesNearTarget;
+    state.counters["q_mean"] = q.q.mean;
+    state.counters["us_per_tri"] = 1e6 * r.seconds.refine / double(r.mesh.triangles.size());
+    state.counters["valid"] = core::checkMesh(r.mesh).ok();
+    state.counters["peak_MB"] = peakMB();
+}
+BENCHMARK(BM_AnisotropicRefinement)->Arg(200)->Arg(63)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 /// The optimisation recipes of BM_AnisotropicSquareOptimized, as `riemesh domain` runs them:
 /// 0 = --flips --odt 5; 1 = --remesh 1 --flips --odt 10 --angles 35,110 (refine::unitMeshRecipe).
