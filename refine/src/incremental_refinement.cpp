@@ -139,6 +139,7 @@ private:
     void refineTriangle(const BadEntry& e, FH f);
     void refineTriangleInField(const BadEntry& e, FH f, const Figures& g);
     void reject(const BadEntry& e, const std::vector<SplitEntry>& forced);
+    void requeue(const BadEntry& e);
     std::vector<FH> metricCavity(const Point2& s, FH start, const Tensor2& m) const;
     void legalize(VH v);
     FH walk(FH f, const KP& to, CDT::Edge& crossed) const;
@@ -503,9 +504,17 @@ void Refiner::reject(const BadEntry& e, const std::vector<SplitEntry>& forced) {
     ++stats_.rejected;
     bool any = false;
     for (const SplitEntry& x : forced) any = splitSubsegment(x) || any;
+    if (any)
+        requeue(e);
+    else
+        ++stats_.skipped;
+}
+
+/// Queues a triangle again, one try more (with a field at most 4 tries; then it is dropped).
+void Refiner::requeue(const BadEntry& e) {
     BadEntry again = e;
     ++again.tries;
-    if (any && (!field_ || again.tries <= 4))
+    if (!field_ || again.tries <= 4)
         bad_.push(again);
     else
         ++stats_.skipped;
@@ -634,7 +643,12 @@ void Refiner::refineTriangleInField(const BadEntry& e, FH f, const Figures& g) {
         while (++fc != done);
         legalize(v);
         ++stats_.steinerPoints;
-        return enqueueAround(v);
+        enqueueAround(v);
+        // Lawson's insertion destroys only what the flips reach: a triangle that survives its own
+        // Steiner point is bisected next time.
+        FH same;
+        if (cdt_.is_face(e.a, e.b, e.c, same)) requeue(e);
+        return;
     }
 }
 

@@ -275,3 +275,47 @@ TEST(IncrementalRefinement, ProgressComesEveryFewPointsWithGrowingCounts) {
     }
     EXPECT_LE(points.back(), r.points.size());
 }
+
+TEST(IncrementalRefinement, AVaryingMetricRefinesWithoutACanvasAsTheCanvasRefinerDoes) {
+    // A metric of anisotropy 10 whose directions turn by 180 degrees over 20 units, on a domain
+    // with a hole: the incremental path (no Lloyd) against the round-based canvas refiner.
+    const Domain dom = load("square_hole.poly");
+    const MetricField metric = rotatingMetric(square(-1, 11, 240), 1.0, 0.1, 20);
+    refine::DomainMeshOptions o;
+    o.targetEdge = 1;
+    const auto r = refine::meshDomain(dom, &metric, o);
+    EXPECT_EQ(r.stop, refine::RefinementStop::QualityReached);
+    EXPECT_EQ(r.canvas.size(), 0u);
+    EXPECT_EQ(r.refinement.rounds, 0);
+    expectConforming(dom, r.mesh);
+    core::QualityOptions qo;
+    qo.targetLength = 1;
+    const core::QualityReport q = core::measureQuality(r.mesh, &metric, qo);
+    const std::vector<SmallAngleZone> zones = smallAngleZones(dom, &metric);
+    std::size_t above = 0, counted = 0;
+    for (std::size_t t = 0; t < r.mesh.triangles.size(); ++t) {
+        if (inSmallAngleZone(zones, r.mesh, t)) continue;
+        ++counted;
+        above += q.triangles[t].radiusEdge > r.maxRadiusEdge * 1.1;
+    }
+    // The canvas refiner of the same bounds (the path meshDomain took before for this metric).
+    const refine::DomainCanvas cv = refine::makeDomainCanvas(dom, &metric, {});
+    refine::RefinementOptions ro;
+    ro.maxRadiusEdge = r.maxRadiusEdge;
+    ro.maxCircumradius = r.maxCircumradius;
+    const auto old = refine::refineDomain(dom, cv, ro);
+    const core::TriMesh oldMesh = refine::compactMesh(old.mesh);
+    const core::QualityReport qOld = core::measureQuality(oldMesh, &metric, qo);
+    std::printf(
+        "varying metric: %zu triangles (canvas refiner %zu), unit edges %.2f %% (%.2f %%), "
+        "%zu of %zu above 1.1 rho*, q mean %.3f (%.3f)\n",
+        r.mesh.triangles.size(), oldMesh.triangles.size(), 100 * q.shareEdgesNearTarget,
+        100 * qOld.shareEdgesNearTarget, above, counted, q.q.mean, qOld.q.mean);
+    // The flips after the refinement may leave a few triangles above the bound in the centroid
+    // metric (the refinement measures in the corner mean); the bulk meets it.
+    EXPECT_LE(double(above), 0.02 * double(counted));
+    EXPECT_GE(q.shareEdgesNearTarget, qOld.shareEdgesNearTarget - 0.02);
+    const double ratio = double(r.mesh.triangles.size()) / double(oldMesh.triangles.size());
+    EXPECT_GT(ratio, 0.9);
+    EXPECT_LT(ratio, 1.1);
+}
