@@ -324,7 +324,7 @@ void registerDomain(CLI::App& app, const Context& ctx) {
     auto a = std::make_shared<DomainArgs>();
     CLI::App* cmd = app.add_subcommand(
         "domain",
-        "Mesh a .poly domain by anisotropic Delaunay refinement on a fast-marching canvas (+ geodesic Lloyd)");
+        "Mesh a .poly domain by anisotropic Delaunay refinement (+ geodesic Lloyd on a fast-marching canvas)");
     cmd->add_option("input", a->inputs, "domain files (.poly); several make a batch")->required();
     cmd->add_option("-o,--output", a->output,
                     "output mesh (.node/.ele, .msh, .vtk, .obj, .svg; {stem} = the input's stem)")
@@ -336,7 +336,8 @@ void registerDomain(CLI::App& app, const Context& ctx) {
     cmd->add_option("--max-ratio", a->maxRatio, "largest circumradius / shortest edge in the metric (default 1.414)");
     cmd->add_option("--min-angle", a->minAngle, "smallest angle in degrees (<= 34; rho = 1 / (2 sin angle))");
     cmd->add_option("--lloyd", a->lloyd, "geodesic Lloyd iterations after refinement")->check(CLI::Range(0, 10000));
-    cmd->add_option("--canvas-spacing", a->canvasSpacing, "canvas node spacing (physical units; default automatic)");
+    cmd->add_option("--canvas-spacing", a->canvasSpacing,
+                    "canvas node spacing of geodesic Lloyd (physical units; default automatic)");
     cmd->add_option("--max-points", a->maxPoints,
                     "point budget (default 20000000): a size whose estimated point count exceeds it is refused at "
                     "once, and refinement stops with an error when it reaches it");
