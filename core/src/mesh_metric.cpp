@@ -160,7 +160,37 @@ Tensor2 MeshMetric::at(const Point2& p) const {
 MetricField MeshMetric::toGrid(const GridGeometry& canvas) const {
     canvas.validate("mesh metric canvas");
     Grid2<Tensor2> t(canvas);
-    for (std::size_t i = 0; i < t.size(); ++i) t[i] = at(canvas.position(i));
+    // Triangle by triangle over the nodes of its bounding box (no point location per node); a
+    // node on an edge takes the first triangle's value (the interpolant is continuous there).
+    std::vector<char> done(t.size(), 0);
+    const double h = canvas.spacing;
+    const int n = int(mesh_.vertices.size());
+    for (const auto& tri : mesh_.triangles) {
+        if (std::any_of(tri.begin(), tri.end(), [n](int v) { return v < 0 || v >= n; })) continue;
+        const Point2 &a = mesh_.vertices[std::size_t(tri[0])], &b = mesh_.vertices[std::size_t(tri[1])],
+                     &c = mesh_.vertices[std::size_t(tri[2])];
+        const double area = orient2d(a, b, c);
+        if (!(area > 0)) continue;
+        const Point2 lo = a.cwiseMin(b).cwiseMin(c) - canvas.origin, hi = a.cwiseMax(b).cwiseMax(c) - canvas.origin;
+        const int x0 = std::max(0, int(std::ceil(lo.x() / h - 1e-9))),
+                  x1 = std::min(canvas.width - 1, int(hi.x() / h + 1e-9));
+        const int y0 = std::max(0, int(std::ceil(lo.y() / h - 1e-9))),
+                  y1 = std::min(canvas.height - 1, int(hi.y() / h + 1e-9));
+        for (int y = y0; y <= y1; ++y)
+            for (int x = x0; x <= x1; ++x) {
+                const std::size_t i = std::size_t(y) * std::size_t(canvas.width) + std::size_t(x);
+                if (done[i]) continue;
+                const Point2 p = canvas.position(i);
+                const double w0 = orient2d(p, b, c) / area, w1 = orient2d(a, p, c) / area,
+                             w2 = orient2d(a, b, p) / area;
+                if (std::min({w0, w1, w2}) < -1e-10) continue;
+                t[i] = tensorExp(w0 * logs_[std::size_t(tri[0])] + w1 * logs_[std::size_t(tri[1])] +
+                                 w2 * logs_[std::size_t(tri[2])]);
+                done[i] = 1;
+            }
+    }
+    for (std::size_t i = 0; i < t.size(); ++i)
+        if (!done[i]) t[i] = at(canvas.position(i));  // outside the mesh: the nearest vertex's tensor
     return MetricField(std::move(t));
 }
 

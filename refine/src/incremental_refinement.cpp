@@ -454,10 +454,14 @@ bool Refiner::splitSubsegment(const SplitEntry& e) {
 }
 
 /// Straight walk from the centroid of f toward `to`: the face holding `to`, or a null handle
-/// with `crossed` = the first constrained edge on the way.
+/// with `crossed` = the first constrained edge on the way. Each step crosses the edge that the
+/// segment crosses, so the walk moves along the segment and ends in any triangulation (metric
+/// flips make this one non-Delaunay, where a visibility walk can cycle). Where the segment runs
+/// through a vertex, the walk steps over an edge that has `to` beyond it and starts a new
+/// segment from the centroid of the face it enters.
 FH Refiner::walk(FH f, const KP& to, CDT::Edge& crossed) const {
     const auto& orient = cdt_.geom_traits().orientation_2_object();
-    const KP from = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+    KP from = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
     for (int step = 0; step < 100000; ++step) {
         int exit = -1, fallback = -1;
         for (int i = 0; i < 3; ++i) {
@@ -471,7 +475,8 @@ FH Refiner::walk(FH f, const KP& to, CDT::Edge& crossed) const {
                 break;
             }
         }
-        if (exit < 0) exit = fallback;
+        const bool restart = exit < 0;
+        if (restart) exit = fallback;
         if (exit < 0) return f;
         if (f->is_constrained(exit)) {
             crossed = CDT::Edge(f, exit);
@@ -479,6 +484,7 @@ FH Refiner::walk(FH f, const KP& to, CDT::Edge& crossed) const {
         }
         f = f->neighbor(exit);
         if (cdt_.is_infinite(f)) break;
+        if (restart) from = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
     }
     crossed = CDT::Edge(FH(), 0);
     return FH();
@@ -684,7 +690,12 @@ bool Refiner::wantsFlip(FH f, int i) const {
     const VH va = f->vertex(i), vb = f->vertex(CDT::ccw(i)), vc = f->vertex(CDT::cw(i));
     const VH vd = n->vertex(cdt_.mirror_index(f, i));
     const Point2 a = toPoint(va->point()), b = toPoint(vb->point()), c = toPoint(vc->point()), d = toPoint(vd->point());
-    if (core::orient2d(a, b, d) <= 0 || core::orient2d(d, c, a) <= 0) return false;
+    // the quadrilateral must be strictly convex, decided exactly (a flip of a non-convex one
+    // would fold the triangulation)
+    const auto& orient = cdt_.geom_traits().orientation_2_object();
+    if (orient(va->point(), vb->point(), vd->point()) != CGAL::LEFT_TURN ||
+        orient(vd->point(), vc->point(), va->point()) != CGAL::LEFT_TURN)
+        return false;
     const Tensor2 m = (tensorOf(va) + tensorOf(vb) + tensorOf(vc) + tensorOf(vd)) * 0.25;
     return core::internal::metricInCircle(a, b, c, d, m).sign() == core::internal::Sign::Positive;
 }

@@ -19,6 +19,18 @@ void expectNear(const Tensor2& a, const Tensor2& b, double tol) {
     EXPECT_NEAR(a.m22, b.m22, tol);
 }
 
+/// The unit square on 6 x 6 cells without the triangles of its upper right quarter: an L shape.
+TriMesh lShapeMesh() {
+    TriMesh mesh = squareMesh(6);
+    std::vector<std::array<int, 3>> kept;
+    for (const auto& tri : mesh.triangles) {
+        const Point2 c = (mesh.vertices[tri[0]] + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]) / 3;
+        if (!(c.x() > 0.5 && c.y() > 0.5)) kept.push_back(tri);
+    }
+    mesh.triangles = kept;
+    return mesh;
+}
+
 }  // namespace
 
 TEST(MeshMetric, LogAndExpAreInverse) {
@@ -74,14 +86,7 @@ TEST(MeshMetric, OutsideTakesTheNearestVertex) {
 }
 
 TEST(MeshMetric, LocateFindsEveryPointOfANonConvexMesh) {
-    TriMesh mesh = squareMesh(6);
-    // Drop the triangles of the upper right quarter: an L shape.
-    std::vector<std::array<int, 3>> kept;
-    for (const auto& tri : mesh.triangles) {
-        const Point2 c = (mesh.vertices[tri[0]] + mesh.vertices[tri[1]] + mesh.vertices[tri[2]]) / 3;
-        if (!(c.x() > 0.5 && c.y() > 0.5)) kept.push_back(tri);
-    }
-    mesh.triangles = kept;
+    const TriMesh mesh = lShapeMesh();
     const MeshMetric m(mesh, std::vector<Tensor2>(mesh.vertices.size(), Tensor2::identity()));
     for (double x = 0.01; x < 1; x += 0.05)
         for (double y = 0.01; y < 1; y += 0.05) {
@@ -110,6 +115,22 @@ TEST(MeshMetric, ToGridSamplesTheInterpolant) {
     const MetricField f = m.toGrid(g);
     f.validate();
     for (std::size_t i = 0; i < f.tensors().size(); i += 37) expectNear(f.node(i), m.at(g.position(i)), 1e-9);
+}
+
+TEST(MeshMetric, ToGridEqualsTheInterpolantAtEveryNodeOfANonConvexMesh) {
+    // On the L shape, nodes in the missing quarter take the
+    // nearest vertex's tensor, nodes on edges and vertices either neighbour's (the same) value.
+    const TriMesh mesh = lShapeMesh();
+    std::vector<Tensor2> t;
+    for (const Point2& p : mesh.vertices)
+        t.push_back(Tensor2::fromSizes(0.01 + 0.2 * p.x() * p.y(), 0.05 + 0.1 * p.y(), p.x()));
+    const MeshMetric m(mesh, t);
+    const GridGeometry g = m.canvasFor(1.0 / 48);  // nodes on every vertex and edge of the 6 x 6 mesh
+    const MetricField f = m.toGrid(g);
+    for (std::size_t i = 0; i < f.tensors().size(); ++i) {
+        const Tensor2 want = m.at(g.position(i));
+        expectNear(f.node(i), want, 1e-12 * std::max(std::abs(want.m11), std::abs(want.m22)));
+    }
 }
 
 TEST(MeshMetric, RejectsBadTensorsAndCounts) {
