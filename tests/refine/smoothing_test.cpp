@@ -110,7 +110,7 @@ TEST(Smoothing, CptReachesSimilarFigures) {
 TEST(Smoothing, StepWiseAndOneShotAgree) {
     const core::TriMesh start = seedMesh();
     SmoothingOptions o;
-    o.maxIterations = 7;
+    o.maxIterations = 6;  // the active set empties at the seventh sweep (Converged)
     o.relativeTolerance = 0;
     HalfEdgeMesh a(start), b(start);
     Smoother oneShot(a, nullptr, o);
@@ -127,7 +127,7 @@ TEST(Smoothing, StepWiseAndOneShotAgree) {
         EXPECT_TRUE(core::checkMesh(b.toTriMesh()).ok());
     }
     EXPECT_FALSE(stepWise.step());
-    EXPECT_EQ(steps, 7);
+    EXPECT_EQ(steps, 6);
     EXPECT_EQ(ra.iterations, stepWise.result().iterations);
     EXPECT_EQ(ra.energies, stepWise.result().energies);
     const core::TriMesh ma = a.toTriMesh(), mb = b.toTriMesh();
@@ -181,7 +181,8 @@ TEST(Smoothing, RejectsAnInvalidMesh) {
 
 // Local work: after the first sweep only the vertices near a significant move are visited, and
 // the energies are summed move by move: they must equal the energy measured on the mesh, and
-// the result must be as good as visiting every vertex in every sweep.
+// the result must be as good as visiting every vertex in every sweep (energy within 0.2 %) for
+// fewer visits.
 TEST(Smoothing, LocalSweepsTrackTheEnergyAndMatchFullSweeps) {
     const core::MetricField metric = testmesh::constantMetric(Tensor2::fromEigen(1, 4, 0.5));
     for (const core::MetricField* m : {static_cast<const core::MetricField*>(nullptr), &metric}) {
@@ -200,7 +201,63 @@ TEST(Smoothing, LocalSweepsTrackTheEnergyAndMatchFullSweeps) {
             const SmoothingResult rf = smoothMesh(full, m, o);
             const double ql = core::measureQuality(local, m).q.mean, qf = core::measureQuality(full, m).q.mean;
             EXPECT_GT(ql, qf - 0.005) << toString(method);
-            EXPECT_LE(r.moves + r.rejected, rf.moves + rf.rejected);
+            EXPECT_NEAR(r.energies.back(), rf.energies.back(), 2e-3 * rf.energies.back()) << toString(method);
+            EXPECT_LT(r.moves + r.rejected, rf.moves + rf.rejected);
         }
     }
+}
+
+// The active set: after the first sweep, a vertex whose closed star did not move significantly
+// in the sweep before is not visited (it keeps its position exactly, although a full sweep moves
+// it). (LocalSweepsTrackTheEnergyAndMatchFullSweeps compares the final energies.)
+TEST(Smoothing, ActiveSetSkipsVerticesWhoseStarDidNotMove) {
+    // A smoothed lattice with one interior vertex pushed off its place.
+    core::TriMesh start = testmesh::latticeSquare(14);
+    SmoothingOptions o;
+    o.flips = false;
+    o.relativeTolerance = 0;
+    o.activeMove = 0;
+    o.maxIterations = 200;
+    smoothMesh(start, nullptr, o);
+    int centre = 0;
+    for (std::size_t v = 0; v < start.vertices.size(); ++v)
+        if ((start.vertices[v] - Point2(0.5, 0.5)).norm() <
+            (start.vertices[std::size_t(centre)] - Point2(0.5, 0.5)).norm())
+            centre = int(v);
+    start.vertices[std::size_t(centre)] += Point2(0.3 / 14, 0.1 / 14);
+
+    o.activeMove = 0.02;
+    o.maxIterations = 2;
+    HalfEdgeMesh local(start), full(start);
+    Smoother s(local, nullptr, o);
+    s.init();
+    std::vector<Point2> p0, p1;
+    for (int v = 0; v < local.vertexSlots(); ++v) p0.push_back(local.position(v));
+    ASSERT_TRUE(s.step());
+    for (int v = 0; v < local.vertexSlots(); ++v) p1.push_back(local.position(v));
+    // Still stars: every vertex of the closed star moved by less than half the threshold.
+    std::vector<int> still;
+    for (int v = 0; v < local.vertexSlots(); ++v) {
+        double shortest = 1e300, moved = (p1[std::size_t(v)] - p0[std::size_t(v)]).norm();
+        local.forEachOutgoing(v, [&](int h) {
+            const int w = local.target(h);
+            shortest = std::min(shortest, (p1[std::size_t(w)] - p1[std::size_t(v)]).norm());
+            moved = std::max(moved, (p1[std::size_t(w)] - p0[std::size_t(w)]).norm());
+        });
+        if (local.kind(v) == VertexKind::Interior && moved < 0.5 * o.activeMove * shortest) still.push_back(v);
+    }
+    ASSERT_GT(still.size(), start.vertices.size() / 2);
+    ASSERT_TRUE(s.step());
+    // The same second sweep over every vertex, from the mesh after the first sweep.
+    for (int v = 0; v < full.vertexSlots(); ++v) full.setPosition(v, p1[std::size_t(v)]);
+    SmoothingOptions all = o;
+    all.activeMove = 0;
+    all.maxIterations = 1;
+    Smoother(full, nullptr, all).run();
+    int fullMoved = 0;
+    for (int v : still) {
+        EXPECT_EQ(local.position(v), p1[std::size_t(v)]) << "vertex " << v << " was visited";
+        fullMoved += full.position(v) != p1[std::size_t(v)];
+    }
+    EXPECT_GT(fullMoved, 0);  // the full sweep does move some of them: skipping them is observable
 }

@@ -54,8 +54,10 @@ struct SmoothingOptions {
     /// Local work: after the first sweep, a vertex is visited only when, in the sweep before, it
     /// or a neighbour moved by more than this fraction of its shortest edge (Euclidean), or a flip
     /// changed its star; and the flips are tried only on the edges around the vertices that so
-    /// moved. 0 = every vertex and every edge in every sweep. Unitless.
-    double activeMove = 1e-3;
+    /// moved. 0 = every vertex and every edge in every sweep. Unitless. (At 2 % the sweeps after
+    /// the first visit far fewer vertices than at 0.1 %, for a final energy within a few tenths of
+    /// a per mille of the full sweeps': docs/figures.md, "Active set in the ODT sweeps".)
+    double activeMove = 0.02;
     /// Converged when a sweep lowers the energy by less than this fraction; 0 = never.
     double relativeTolerance = 1e-7;
     bool slideCurveVertices = true;  ///< let boundary / feature-curve vertices slide along their curve
