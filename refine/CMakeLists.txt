@@ -19,6 +19,7 @@ add_library(riemesh_refine SHARED
   src/domain_mesher.cpp
   src/domain_incremental.cpp
   src/incremental_refinement.cpp
+  src/incremental_field.cpp
   src/domain_steps.cpp
   src/mesh_optimization.cpp
   src/reference_mesher.cpp
