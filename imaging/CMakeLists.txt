@@ -15,6 +15,7 @@ add_library(riemesh_imaging SHARED
   src/pixel_mesh.cpp
   src/pixel_fit.cpp
   src/pixel_relocate.cpp
+  src/pixel_order.cpp
   src/data_dependent.cpp
   src/planar_delaunay.cpp
   src/image_approximation.cpp

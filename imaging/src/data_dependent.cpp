@@ -51,6 +51,8 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
     DataDependentResult r;
     detail::PixelMesh pm(mesh, map, image, fitVertexValues(mesh, map, image, interpolated).values,
                          detail::resolveThreads(o.threads));
+    // passes by index walk the image in space (the sampled and the inserted vertices come scattered)
+    pm.reorder();
     r.mseHistory.push_back(pm.refit(o.fit));
     while (r.inserted < o.insertVertices) {
         const std::size_t want =
@@ -62,6 +64,7 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
         r.flips += flips;
         r.mseHistory.push_back(pm.refit(o.fit));
         if (added == 0) break;
+        pm.reorder();
     }
     r.stop = o.flipRounds > 0 ? DataDependentStop::RoundLimit : DataDependentStop::NoFlips;
     // After the first round, only edges near the last round's flips are tried again.
@@ -100,6 +103,7 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
         active.swap(next);
         r.mseHistory.push_back(pm.refit(o.fit));
     }
+    pm.restoreOrder();
     r.mesh = pm.toTriMesh();
     r.map = pm.toPixelMap();
     r.fit.channels = image.channels;

@@ -323,6 +323,7 @@ int PixelMesh::splitAtPixel(int t, long pixel) {
     mom_.resize(tri_.size());
     for (int x : cands) refresh(x);
     lastSplit_ = {t, t1, t2};
+    if (!vertexId_.empty()) vertexId_.push_back(v), triangleId_.insert(triangleId_.end(), {t1, t2});
     return v;
 }
 

@@ -143,6 +143,14 @@ public:
     /// Sets flags[u] = 1 for v and every vertex of its star (after buildStars).
     void markStar(int v, std::vector<char>& flags) const;
 
+    /// Renumbers the vertices and the triangles along a Hilbert curve through the pixel rectangle
+    /// (pixel_order.cpp), so that passes by index walk the image in space; the mesh, its values
+    /// and its pixel lists are unchanged. Call buildStars() again afterwards.
+    void reorder();
+    /// Undoes every reorder(): the constructor's vertices and triangles get their numbers back,
+    /// the ones created since (splits) follow in the order they were created.
+    void restoreOrder();
+
     core::TriMesh toTriMesh() const;
     PixelMap toPixelMap() const;
     /// The same into `map`, reusing its storage (no page faults on repeated refits).
@@ -266,6 +274,10 @@ private:
                           F&& fn) const;
     /// Starts a relocation trial's pixel marks: afterwards mark_[p] < stamp_ for every pixel.
     void nextStamp();
+    /// Applies the renumbering order[new] = old to vertices (vOrder) and triangles (tOrder).
+    void renumber(const std::vector<int>& vOrder, const std::vector<int>& tOrder);
+    /// Since the first reorder(): each vertex's and triangle's number in creation order.
+    std::vector<int> vertexId_, triangleId_;
     std::vector<std::int32_t> ownerOf_;  ///< per pixel (row-major): the triangle whose list holds it, -1 = none
     /// Per pixel, the last trial that looked at it: stamp_ (stays) or stamp_ + 1 + its new star index (moves).
     std::vector<std::uint32_t> mark_;

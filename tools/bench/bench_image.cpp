@@ -8,9 +8,10 @@
 ///   bench_image [IMAGE] [--benchmark_...]   Google Benchmark run (counters: PSNR_dB, vertices, peakMB)
 ///   bench_image --table [IMAGE]             markdown table (density x metric x fit) with both baselines
 ///   bench_image --one PERCENT [IMAGE] [--kind K] [--fit l2|interpolate] [--insert-fraction F]
-///               [--batch F] [--relocate N] [--step PX] [--flip-rounds N] [--spacing PX]
+///               [--batch F] [--relocate N] [--step PX] [--flip-rounds N] [--spacing PX] [--steps]
 ///                                           one run with PSNR and the time of each stage
-///                                           (wall, and CPU of all threads)
+///                                           (wall, and CPU of all threads; with --steps the
+///                                           improvement's steps by kind too)
 ///   bench_image --upscale IMAGE SIZE OUT    IMAGE resized to SIZE x SIZE (bicubic, cv::INTER_CUBIC),
 ///                                           the large inputs of docs/figures.md
 
@@ -28,6 +29,8 @@
 #include <opencv2/imgproc.hpp>
 #include <sys/resource.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -117,8 +120,11 @@ int one(int argc, char** argv) {
     // CPU seconds of each stage (all threads), from the progress calls at each stage's start:
     // the figures that hold on a loaded machine, where the report's wall seconds do not.
     std::vector<std::pair<std::string, double>> cpu;
-    o.progress = [&cpu](const std::string& stage) {
-        if (stage.find(':') == std::string::npos) cpu.emplace_back(stage, processCpuSeconds());  // not a step
+    // with --steps, the improvement's steps too (insertion, flip rounds, relocation passes), summed by kind
+    bool steps = false;
+    for (int i = 1; i < argc; ++i) steps = steps || std::strcmp(argv[i], "--steps") == 0;
+    o.progress = [&cpu, steps](const std::string& stage) {
+        if (stage.find(':') == std::string::npos || steps) cpu.emplace_back(stage, processCpuSeconds());
     };
     const auto r = imaging::approximateImage(img, o);
     cpu.emplace_back("end", processCpuSeconds());
@@ -130,8 +136,16 @@ int one(int argc, char** argv) {
         "total %.3f; peak %.0f MB\n",
         read, t.metric, t.sampling, t.triangulation, t.fit, t.improve, t.render, read + t.total(), peakMB());
     std::printf("cpu seconds:");
-    for (std::size_t k = 0; k + 1 < cpu.size(); ++k)
-        std::printf(" %s %.3f", cpu[k].first.c_str(), cpu[k + 1].second - cpu[k].second);
+    std::vector<std::pair<std::string, double>> byKind;  // stage or step kind (digits dropped), in order
+    for (std::size_t k = 0; k + 1 < cpu.size(); ++k) {
+        std::string name = cpu[k].first;
+        name.erase(std::remove_if(name.begin(), name.end(), [](char c) { return std::isdigit(c) != 0; }), name.end());
+        name.erase(name.find_last_not_of(' ') + 1);
+        auto it = std::find_if(byKind.begin(), byKind.end(), [&](const auto& e) { return e.first == name; });
+        if (it == byKind.end()) it = byKind.insert(byKind.end(), {name, 0.0});
+        it->second += cpu[k + 1].second - cpu[k].second;
+    }
+    for (const auto& [name, seconds] : byKind) std::printf(" %s %.3f", name.c_str(), seconds);
     std::printf("; process %.3f\n", processCpuSeconds());
     return 0;
 }
@@ -225,6 +239,8 @@ int main(int argc, char** argv) {
             wantTable = true;
         else if (std::strcmp(argv[i], "--one") == 0)
             wantOne = true, ++i;
+        else if (std::strcmp(argv[i], "--steps") == 0)
+            continue;  // a flag without a value
         else if (wantOne && argv[i][0] == '-')
             ++i;  // option value
         else if (i > 0 && argv[i][0] != '-')
