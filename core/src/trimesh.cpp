@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <sstream>
 #include <string_view>
-#include <unordered_map>
+#include <vector>
 
 namespace riemesh::core {
 
@@ -21,8 +21,6 @@ double TriMesh::doubleArea(std::size_t t) const {
 
 namespace {
 
-using internal::directedEdgeKey;
-
 void note(MeshCheck& r, std::vector<std::size_t>& kind, std::size_t t, std::size_t maxListed) {
     if (kind.size() < maxListed) kind.push_back(t);
     if (r.firstBadTriangles.size() < maxListed &&
@@ -30,21 +28,29 @@ void note(MeshCheck& r, std::vector<std::size_t>& kind, std::size_t t, std::size
         r.firstBadTriangles.push_back(t);
 }
 
+/// A half-edge a -> b as its undirected edge {min, max} with the direction in the lowest bit
+/// (vertex indices are below 2^31): sorted, the two halves of an edge are neighbours.
+std::uint64_t halfEdgeKey(int a, int b) {
+    const std::uint64_t lo = std::uint32_t(std::min(a, b)), hi = std::uint32_t(std::max(a, b));
+    return lo << 33 | hi << 1 | (a > b ? 1u : 0u);
+}
+
 /// Counts (and lists the smallest `maxListed` of) the undirected edges that more than two
-/// triangles share or that two triangles use in the same direction.
-void countNonManifold(const std::unordered_map<std::uint64_t, int>& directed, MeshCheck& r, std::size_t maxListed) {
+/// triangles share or that two triangles use in the same direction. `halves` (halfEdgeKey of
+/// every triangle side) is sorted here: a sort is linear in memory traffic where a hash map of a
+/// large mesh's edges misses the cache on every side.
+void countNonManifold(std::vector<std::uint64_t>& halves, MeshCheck& r, std::size_t maxListed) {
+    std::sort(halves.begin(), halves.end());
     std::vector<std::array<int, 2>> bad;
-    for (const auto& [key, count] : directed) {
-        const int a = int(key >> 32), b = int(key & 0xffffffffu);
-        const auto rev = directed.find(directedEdgeKey(b, a));
-        const int back = rev == directed.end() ? 0 : rev->second;
-        // Count each offending undirected edge once (from its smaller end).
-        if ((count > 1 || back > 1) && (a < b || back == 0)) bad.push_back({std::min(a, b), std::max(a, b)});
+    for (std::size_t i = 0; i < halves.size();) {
+        const std::uint64_t edge = halves[i] >> 1;
+        std::size_t count[2] = {0, 0};  // min -> max, max -> min
+        for (; i < halves.size() && halves[i] >> 1 == edge; ++i) ++count[halves[i] & 1];
+        if (count[0] > 1 || count[1] > 1) bad.push_back({int(edge >> 32), int(edge & 0xffffffffu)});
     }
     r.nonManifoldEdges = bad.size();
     const std::size_t listed = std::min(maxListed, bad.size());
-    std::partial_sort(bad.begin(), bad.begin() + std::ptrdiff_t(listed), bad.end());
-    r.nonManifoldEdgeList.assign(bad.begin(), bad.begin() + std::ptrdiff_t(listed));
+    r.nonManifoldEdgeList.assign(bad.begin(), bad.begin() + std::ptrdiff_t(listed));  // in order already
 }
 
 }  // namespace
@@ -55,8 +61,8 @@ MeshCheck checkMesh(const TriMesh& mesh, std::size_t maxListed) {
     std::vector<char> used(mesh.vertices.size(), 0);
     // Directed half-edges: a manifold, consistently oriented mesh uses each at most once,
     // and each undirected edge at most twice.
-    std::unordered_map<std::uint64_t, int> directed;
-    directed.reserve(mesh.triangles.size() * 3);
+    std::vector<std::uint64_t> halves;
+    halves.reserve(mesh.triangles.size() * 3);
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         const auto& tri = mesh.triangles[t];
         for (int v : tri)
@@ -79,9 +85,9 @@ MeshCheck checkMesh(const TriMesh& mesh, std::size_t maxListed) {
             ++r.degenerate;
             note(r, r.degenerateList, t, maxListed);
         }
-        for (int k = 0; k < 3; ++k) ++directed[directedEdgeKey(tri[k], tri[(k + 1) % 3])];
+        for (int k = 0; k < 3; ++k) halves.push_back(halfEdgeKey(tri[k], tri[(k + 1) % 3]));
     }
-    countNonManifold(directed, r, maxListed);
+    countNonManifold(halves, r, maxListed);
     for (std::size_t v = 0; v < used.size(); ++v)
         if (!used[v] && r.unreferenced++ < maxListed) r.unreferencedList.push_back(v);
     if (mesh.attributeCount < 0 ||

@@ -45,12 +45,16 @@ std::pair<std::size_t, std::size_t> insertBatch(detail::PixelMesh& pm, std::size
 DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues& image,
                                     const DataDependentOptions& o) {
     core::validateMesh(mesh, "image mesh");
-    const PixelMap map = rasterizeMesh(mesh, image.width, image.height);
-    FitOptions interpolated = o.fit;
-    interpolated.method = FitMethod::Interpolate;
     DataDependentResult r;
-    detail::PixelMesh pm(mesh, map, image, fitVertexValues(mesh, map, image, interpolated).values,
-                         detail::resolveThreads(o.threads));
+    detail::PixelMesh pm = [&] {  // the pixel map only while the pixel lists are built (it is large)
+        std::vector<double> interpolated(mesh.vertices.size() * std::size_t(image.channels));
+        for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+            for (int k = 0; k < image.channels; ++k)
+                interpolated[v * std::size_t(image.channels) + std::size_t(k)] =
+                    sampleBilinear(image, mesh.vertices[v].x(), mesh.vertices[v].y(), k);
+        return detail::PixelMesh(mesh, rasterizeMesh(mesh, image.width, image.height), image, std::move(interpolated),
+                                 detail::resolveThreads(o.threads));
+    }();
     // passes by index walk the image in space (the sampled and the inserted vertices come scattered)
     pm.reorder();
     r.mseHistory.push_back(pm.refit(o.fit));

@@ -9,13 +9,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
 namespace riemesh::imaging::detail {
 
 namespace {
 
-using core::internal::directedEdgeKey;
+using core::internal::undirectedEdgeKey;
 inline core::Point2 pixelPoint(long p, int width) { return {double(p % width), double(p / width)}; }
 /// bary() of pixel_map.hpp, inlined here for the hot loops (same formula).
 inline std::array<double, 3> bary(const core::Point2& a, const core::Point2& b, const core::Point2& c,
@@ -40,14 +39,19 @@ PixelMesh::PixelMesh(const core::TriMesh& mesh, const PixelMap& map, const Image
     if (image.channels < 1 || image.channels > 3)
         throw core::InputError("PixelMesh: images have 1 or 3 channels, got " + std::to_string(image.channels));
     nbr_.assign(tri_.size(), {-1, -1, -1});
-    std::unordered_map<std::uint64_t, int> half;
-    half.reserve(tri_.size() * 3);
+    // the sides sorted by their undirected edge: the two sides of an interior edge are neighbours
+    // (a sort streams through memory where a hash map of a large mesh's edges misses the cache)
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> sides;  // (edge, 3 t + k)
+    sides.reserve(tri_.size() * 3);
     for (int t = 0; t < int(tri_.size()); ++t)
-        for (int k = 0; k < 3; ++k) half[directedEdgeKey(tri_[t][k], tri_[t][(k + 1) % 3])] = t;
-    for (int t = 0; t < int(tri_.size()); ++t)
-        for (int k = 0; k < 3; ++k) {
-            const auto it = half.find(directedEdgeKey(tri_[t][(k + 1) % 3], tri_[t][k]));
-            if (it != half.end()) nbr_[t][k] = it->second;
+        for (int k = 0; k < 3; ++k)
+            sides.emplace_back(undirectedEdgeKey(tri_[t][k], tri_[t][(k + 1) % 3]), std::uint32_t(3 * t + k));
+    std::sort(sides.begin(), sides.end());
+    for (std::size_t i = 0; i + 1 < sides.size(); ++i)
+        if (sides[i].first == sides[i + 1].first) {
+            const std::uint32_t a = sides[i].second, b = sides[i + 1].second;
+            nbr_[a / 3][a % 3] = int(b / 3), nbr_[b / 3][b % 3] = int(a / 3);
+            ++i;
         }
     const std::size_t ch = std::size_t(image.channels);
     pix_.assign(tri_.size(), PixelList(ch));

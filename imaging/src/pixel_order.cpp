@@ -6,6 +6,7 @@
 /// of a pass fetches the per-pixel arrays, the pixel lists and the moments from cold memory.
 /// Along the curve consecutive stars are neighbours and share their rows of pixels.
 
+#include "hilbert.hpp"
 #include "pixel_mesh.hpp"
 
 #include <algorithm>
@@ -15,22 +16,6 @@
 namespace riemesh::imaging::detail {
 
 namespace {
-
-/// Distance along the Hilbert curve of order 16 (a 65536 x 65536 lattice) of the lattice point
-/// (x, y): points close on the curve are close in the plane.
-std::uint64_t hilbertIndex(std::uint32_t x, std::uint32_t y) {
-    std::uint64_t d = 0;
-    for (std::uint32_t s = 1u << 15; s > 0; s >>= 1) {
-        const std::uint32_t rx = (x & s) ? 1 : 0, ry = (y & s) ? 1 : 0;
-        d += std::uint64_t(s) * std::uint64_t(s) * ((3 * rx) ^ ry);
-        if (ry == 0) {  // rotate the quadrant
-            if (rx == 1) x = s - 1 - (x & (s - 1)), y = s - 1 - (y & (s - 1));
-            std::swap(x, y);
-        }
-        x &= s - 1, y &= s - 1;
-    }
-    return d;
-}
 
 /// The Hilbert index of a point of the pixel rectangle, at a quarter of a pixel (images up to
 /// 16384 pixels a side keep distinct cells for points a pixel apart).

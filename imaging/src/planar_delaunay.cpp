@@ -1,5 +1,6 @@
 #include "riemesh/imaging/planar_delaunay.hpp"
 
+#include "hilbert.hpp"
 #include "rmz_delaunay.hpp"
 
 #include "riemesh/core/error.hpp"
@@ -19,7 +20,8 @@ namespace {
 /// The exact Delaunay triangulation of `m.vertices` when they are all pixel-lattice points and
 /// hold the rectangle's four corners (the image pipeline's samples are), with LatticeDelaunay:
 /// integer predicates and a fixed rule for co-circular points, so the triangles do not depend on
-/// the insertion order, which is a snake through bands of rows (short location walks). Returns
+/// the insertion order, which follows a Hilbert curve (short location walks, and each point
+/// lands among points near it, so that few edges flip). Returns
 /// false, with m.triangles untouched, when the points do not qualify.
 bool latticeTriangulation(core::TriMesh& m, int width, int height) {
     if (width > 32768 || height > 32768) return false;
@@ -39,10 +41,9 @@ bool latticeTriangulation(core::TriMesh& m, int width, int height) {
     }
     if (*std::min_element(corner.begin(), corner.end()) < 0) return false;
     const std::size_t n = m.vertices.size();
-    const long band = std::max(1L, std::lround(std::sqrt(double(width) * double(height) / double(n))));
     auto key = [&](std::size_t i) {
-        const long x = std::lround(m.vertices[i].x()), row = std::lround(m.vertices[i].y()) / band;
-        return std::make_pair(row, row % 2 == 0 ? x : -x);
+        return detail::hilbertIndex(std::uint32_t(std::lround(m.vertices[i].x())),
+                                    std::uint32_t(std::lround(m.vertices[i].y())));
     };
     std::vector<std::size_t> order(n);
     std::iota(order.begin(), order.end(), std::size_t(0));

@@ -95,3 +95,27 @@ TEST(TriMesh, ListsTheFirstOffendersOfEachKind) {
     EXPECT_NE(s.find("1 non-manifold or inconsistently oriented edge(s): 0-2\n"), std::string::npos) << s;
     EXPECT_EQ(s.find("degenerate"), std::string::npos) << s;
 }
+
+TEST(TriMesh, EdgeOfThreeTrianglesCountedOnceAmongManyGoodOnes) {
+    // a 20 x 20 grid of squares (every interior edge shared by two triangles, opposite ways), then
+    // two triangles more on the bottom edge 0-1 and one (22, 43, 0) that runs 22 -> 43 and 0 -> 22
+    // a second time: those three edges are non-manifold, listed once each in order, the others not
+    TriMesh m;
+    for (int r = 0; r <= 20; ++r)
+        for (int c = 0; c <= 20; ++c) m.vertices.push_back({double(c), double(r)});
+    for (int r = 0; r < 20; ++r)
+        for (int c = 0; c < 20; ++c) {
+            const int v = r * 21 + c;
+            m.triangles.push_back({v, v + 1, v + 22});
+            m.triangles.push_back({v, v + 22, v + 21});
+        }
+    ASSERT_TRUE(checkMesh(m).ok()) << checkMesh(m).summary();
+    m.vertices.push_back({0.5, -1});  // 441
+    m.vertices.push_back({0.5, -2});  // 442
+    m.triangles.push_back({1, 0, 441});
+    m.triangles.push_back({1, 0, 442});  // 1 -> 0 twice
+    m.triangles.push_back({22, 43, 0});  // (21, 22, 43) and (0, 22, 21) have 22 -> 43 and 0 -> 22
+    const MeshCheck c = checkMesh(m);
+    EXPECT_EQ(c.nonManifoldEdges, 3u);
+    EXPECT_EQ(c.nonManifoldEdgeList, (std::vector<std::array<int, 2>>{{0, 1}, {0, 22}, {22, 43}}));
+}
