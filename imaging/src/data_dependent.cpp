@@ -45,12 +45,18 @@ std::pair<std::size_t, std::size_t> insertBatch(detail::PixelMesh& pm, std::size
 DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues& image,
                                     const DataDependentOptions& o) {
     core::validateMesh(mesh, "image mesh");
-    const PixelMap map = rasterizeMesh(mesh, image.width, image.height);
-    FitOptions interpolated = o.fit;
-    interpolated.method = FitMethod::Interpolate;
     DataDependentResult r;
-    detail::PixelMesh pm(mesh, map, image, fitVertexValues(mesh, map, image, interpolated).values,
-                         detail::resolveThreads(o.threads));
+    detail::PixelMesh pm = [&] {  // the pixel map only while the pixel lists are built (it is large)
+        std::vector<double> interpolated(mesh.vertices.size() * std::size_t(image.channels));
+        for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+            for (int k = 0; k < image.channels; ++k)
+                interpolated[v * std::size_t(image.channels) + std::size_t(k)] =
+                    sampleBilinear(image, mesh.vertices[v].x(), mesh.vertices[v].y(), k);
+        return detail::PixelMesh(mesh, rasterizeMesh(mesh, image.width, image.height), image, std::move(interpolated),
+                                 detail::resolveThreads(o.threads));
+    }();
+    // passes by index walk the image in space (the sampled and the inserted vertices come scattered)
+    pm.reorder();
     r.mseHistory.push_back(pm.refit(o.fit));
     while (r.inserted < o.insertVertices) {
         const std::size_t want =
@@ -62,6 +68,7 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
         r.flips += flips;
         r.mseHistory.push_back(pm.refit(o.fit));
         if (added == 0) break;
+        pm.reorder();
     }
     r.stop = o.flipRounds > 0 ? DataDependentStop::RoundLimit : DataDependentStop::NoFlips;
     // After the first round, only edges near the last round's flips are tried again.
@@ -100,6 +107,7 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
         active.swap(next);
         r.mseHistory.push_back(pm.refit(o.fit));
     }
+    pm.restoreOrder();
     r.mesh = pm.toTriMesh();
     r.map = pm.toPixelMap();
     r.fit.channels = image.channels;
