@@ -25,7 +25,12 @@ Tensor2 tensorLog(const Tensor2& m) {
 }
 
 Tensor2 tensorExp(const Tensor2& m) {
-    return mapEigenvalues(m, [](double l) { return std::exp(l); });
+    // exp(M) = e^a (cosh d I + sinh d / d (M - a I)) with a = trace / 2 and d = sqrt(((m11 - m22) / 2)^2 +
+    // m12^2) (M - a I has eigenvalues +-d): e^(a+d) and e^(a-d) are exp(M)'s eigenvalues.
+    const double a = 0.5 * (m.m11 + m.m22), b = 0.5 * (m.m11 - m.m22), d = std::hypot(b, m.m12);
+    const double hi = std::exp(a + d), lo = std::exp(a - d), c = 0.5 * (hi + lo);
+    const double s = d < 1e-3 ? std::exp(a) * (1 + d * d / 6) : 0.5 * (hi - lo) / d;
+    return {c + s * b, s * m.m12, c - s * b};
 }
 
 MeshMetric::MeshMetric(TriMesh mesh, std::vector<Tensor2> tensors, const std::string& what)

@@ -36,21 +36,26 @@ void Refiner::refineTriangleInField(const BadEntry& e, FH f, const Figures& g) {
     std::vector<SplitEntry> forced;
     if (bisect && longestConstrained) return reject(e, {{p, q, true}});
     Point2 s = bisect ? 0.5 * (toPoint(p->point()) + toPoint(q->point())) : steinerPoint(f, g);
+    const int across = (g.longestEdge + 2) % 3;  // f's corner opposite (p, q)
     while (true) {
         const KP sp(s.x(), s.y());
-        CDT::Edge crossed;
-        const FH at = walk(f, sp, crossed);
-        if (at == FH()) {
-            if (crossed.first == FH()) return void(++stats_.skipped);
-            return reject(e, {{crossed.first->vertex(CDT::ccw(crossed.second)),
-                               crossed.first->vertex(CDT::cw(crossed.second)), true}});
+        CDT::Locate_type lt = CDT::EDGE;
+        int li = across;
+        FH loc = f;
+        // The middle of (p, q) splits that edge even where rounding puts it a hair off it (see splitsEdge).
+        if (!bisect || !splitsEdge(f, across, sp)) {
+            CDT::Edge crossed;
+            const FH at = walk(f, sp, crossed);
+            if (at == FH()) {
+                if (crossed.first == FH()) return void(++stats_.skipped);
+                return reject(e, {{crossed.first->vertex(CDT::ccw(crossed.second)),
+                                   crossed.first->vertex(CDT::cw(crossed.second)), true}});
+            }
+            loc = cdt_.locate(sp, lt, li, at);
+            if (lt == CDT::VERTEX) return void(++stats_.skipped);
+            if (lt == CDT::EDGE && loc->is_constrained(li))
+                return reject(e, {{loc->vertex(CDT::ccw(li)), loc->vertex(CDT::cw(li)), true}});
         }
-        CDT::Locate_type lt;
-        int li = 0;
-        const FH loc = cdt_.locate(sp, lt, li, at);
-        if (lt == CDT::VERTEX) return void(++stats_.skipped);
-        if (lt == CDT::EDGE && loc->is_constrained(li))
-            return reject(e, {{loc->vertex(CDT::ccw(li)), loc->vertex(CDT::cw(li)), true}});
         const std::vector<FH> cavity = metricCavity(s, loc, g.tensor);
         bool crowd = false;
         const double own = std::min({g.local.apply(toPoint(f->vertex(0)->point()) - s).norm(),
@@ -86,6 +91,25 @@ void Refiner::refineTriangleInField(const BadEntry& e, FH f, const Figures& g) {
         if (cdt_.is_face(e.a, e.b, e.c, same)) requeue(e);
         return;
     }
+}
+
+/// True when s, inserted on the unconstrained edge i of f, leaves four counter-clockwise triangles
+/// (decided exactly): s lies on the edge up to rounding and strictly between its ends. The middle of
+/// an edge is inserted so: located in a face, where rounding puts it a hair off the edge, it made a
+/// triangle (a, b, s) flat below the predicates' relative 1e-12, which no metric flip removes (the
+/// in-circle test is Zero); its radius-edge ratio (about 1e15) kept it first in the queue, and its
+/// Steiner points, crowding, fell back to more middles on the same line: a growing stack of flat
+/// triangles that every later walk crossed.
+bool Refiner::splitsEdge(FH f, int i, const KP& s) const {
+    const FH n = f->neighbor(i);
+    if (f->is_constrained(i) || cdt_.is_infinite(n)) return false;
+    const auto& orient = cdt_.geom_traits().orientation_2_object();
+    const KP& a = f->vertex(CDT::ccw(i))->point();
+    const KP& b = f->vertex(CDT::cw(i))->point();
+    const KP& x = f->vertex(i)->point();
+    const KP& y = n->vertex(cdt_.mirror_index(f, i))->point();
+    return orient(a, s, x) == CGAL::LEFT_TURN && orient(s, b, x) == CGAL::LEFT_TURN &&
+           orient(b, s, y) == CGAL::LEFT_TURN && orient(s, a, y) == CGAL::LEFT_TURN;
 }
 
 /// Lawson flips toward the metric Delaunay criterion of the edges opposite a new vertex v (at

@@ -314,7 +314,8 @@ bool Refiner::splitSubsegment(const SplitEntry& e) {
 /// flips make this one non-Delaunay, where a visibility walk can cycle). Where the segment runs
 /// through a vertex, the walk steps over an edge that has `to` beyond it and starts a new
 /// segment from the centroid of the face it enters.
-FH Refiner::walk(FH f, const KP& to, CDT::Edge& crossed) const {
+FH Refiner::walk(FH f, const KP& to, CDT::Edge& crossed) {
+    ++stats_.walks;
     const auto& orient = cdt_.geom_traits().orientation_2_object();
     KP from = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
     for (int step = 0; step < 100000; ++step) {
@@ -338,6 +339,7 @@ FH Refiner::walk(FH f, const KP& to, CDT::Edge& crossed) const {
             return FH();
         }
         f = f->neighbor(exit);
+        ++stats_.walkSteps;
         if (cdt_.is_infinite(f)) break;
         if (restart) from = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
     }

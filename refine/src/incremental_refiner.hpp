@@ -147,8 +147,9 @@ private:
     void reject(const BadEntry& e, const std::vector<SplitEntry>& forced);
     void requeue(const BadEntry& e);
     std::vector<FH> metricCavity(const Point2& s, FH start, const Tensor2& m) const;
+    bool splitsEdge(FH f, int i, const KP& s) const;
     void legalize(VH v);
-    FH walk(FH f, const KP& to, CDT::Edge& crossed) const;
+    FH walk(FH f, const KP& to, CDT::Edge& crossed);
     void labelAroundSplit(VH v, VH v1, VH v2, int left, int right);
     IncrementalRefinementResult result(RefinementStop stop);
 };

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
+#include <random>
 
 using namespace riemesh::core;
 
@@ -38,6 +40,27 @@ TEST(MeshMetric, LogAndExpAreInverse) {
     expectNear(tensorExp(tensorLog(m)), m, 1e-12);
     expectNear(tensorLog(Tensor2::isotropic(2)), Tensor2(std::log(4.0), 0, std::log(4.0)), 1e-14);
     EXPECT_THROW(tensorLog(Tensor2(1, 2, 1)), InputError);
+}
+
+TEST(MeshMetric, ExpInClosedFormMatchesTheEigenDecomposition) {
+    // exp(L) = R diag(e^l1, e^l2) R^T on random symmetric L: log-eigenvalues in [-12, 12], and
+    // near-isotropic ones (half the spread d from 0 through both sides of the series' 1e-3).
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-12, 12), angle(0, std::numbers::pi);
+    auto check = [](double l1, double l2, double a) {
+        const Tensor2 l = Tensor2::fromEigen(l1, l2, a);
+        const Tensor2 want = Tensor2::fromEigen(std::exp(l1), std::exp(l2), a), got = tensorExp(l);
+        const double scale = std::hypot(want.m11, want.m22, std::sqrt(2.0) * want.m12);
+        const double err = std::hypot(got.m11 - want.m11, got.m22 - want.m22, std::sqrt(2.0) * (got.m12 - want.m12));
+        EXPECT_LE(err, 1e-12 * scale) << l1 << " " << l2 << " " << a;
+    };
+    for (int k = 0; k < 2000; ++k) check(u(rng), u(rng), angle(rng));
+    for (double d : {0.0, 1e-300, 1e-12, 1e-7, 9.99e-4, 1e-3, 1.001e-3, 0.1})
+        for (int k = 0; k < 50; ++k) {
+            const double a = u(rng);
+            check(a + d, a - d, angle(rng));
+        }
+    expectNear(tensorExp(Tensor2(0, 0, 0)), Tensor2::identity(), 0);
 }
 
 TEST(MeshMetric, ExactAtVerticesAndLogEuclideanInside) {

@@ -319,3 +319,56 @@ TEST(IncrementalRefinement, AVaryingMetricRefinesWithoutACanvasAsTheCanvasRefine
     EXPECT_GT(ratio, 0.9);
     EXPECT_LT(ratio, 1.1);
 }
+
+namespace {
+
+/// A metric symmetric about the diagonal x = y of the unit square (a front along the circle of
+/// radius 0.5 about the origin, sizes `across` there and 0.05 along it), each tensor scaled by
+/// 1 + a deterministic relative perturbation of at most 2e-13.
+MetricField diagonalFront(int n, double across) {
+    const GridGeometry g = square(-0.05, 1.05, n);
+    riemesh::core::Grid2<Tensor2> t(g);
+    unsigned state = 12345;
+    for (int r = 0; r < g.height; ++r)
+        for (int c = 0; c < g.width; ++c) {
+            const Point2 p = g.position(r, c);
+            const double rad = std::max(p.norm(), 1e-3), front = std::abs(rad - 0.5);
+            const double angle = std::atan2(p.y(), p.x());
+            state = state * 1664525u + 1013904223u;
+            const double noise = 1 + 2e-13 * (double(state >> 8) / double(1u << 24) - 0.5);
+            const Tensor2 m = Tensor2::fromSizes(across + 0.3 * front, 0.05, angle);
+            t(r, c) = Tensor2(m.m11 * noise, m.m12 * noise, m.m22 * noise);
+        }
+    return MetricField(std::move(t));
+}
+
+}  // namespace
+
+TEST(IncrementalRefinement, WalksStayShortOnAMetricSymmetricAboutALine) {
+    // Point location walks from the bad triangle itself: a few faces per Steiner point. A middle of a
+    // longest edge located in a face instead of splitting its edge made a triangle flat below the
+    // predicates' tolerance, which no metric flip removes; refined again and again along the edge's
+    // line, such triangles once cost minutes of walks across their growing stack.
+    const Domain dom = load("unit_square.poly");
+    for (double across : {0.001, 0.0005}) {
+        const MetricField metric = diagonalFront(221, across);
+        refine::IncrementalRefinementOptions o;
+        o.field = &metric;
+        o.metric = metric.tensors()(0, 0);
+        o.maxRadiusEdge = refine::radiusEdgeForMinAngle(28);
+        o.maxCircumradius = 1 / std::sqrt(3.0);
+        const auto r = refine::refineIncrementally(dom, o);
+        EXPECT_EQ(r.stop, refine::RefinementStop::QualityReached);
+        EXPECT_GT(r.stats.edgeSplits, 50u);
+        EXPECT_GE(r.stats.walks, r.stats.steinerPoints);
+        EXPECT_LE(r.stats.walkSteps, 2 * r.points.size())
+            << across << ": " << r.stats.walks << " walks for " << r.points.size() << " points";
+        expectConforming(dom, r.mesh);
+        // No triangle is flat: its height is far above the predicates' 1e-12 of its longest side.
+        for (const auto& t : r.mesh.triangles) {
+            const Point2 a = r.mesh.vertices[t[0]], b = r.mesh.vertices[t[1]], c = r.mesh.vertices[t[2]];
+            const double l = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+            EXPECT_GT(((b - a).x() * (c - a).y() - (b - a).y() * (c - a).x()) / l, 1e-6);
+        }
+    }
+}

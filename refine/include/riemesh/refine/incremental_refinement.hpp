@@ -113,6 +113,8 @@ struct IncrementalRefinementStats {
     std::size_t queuePeak = 0;        ///< largest bad-triangle queue (entries)
     std::size_t edgeSplits = 0;       ///< with a field: Steiner points replaced by a longest-edge middle
     std::size_t flips = 0;            ///< with a field: metric Delaunay flips of the output
+    std::size_t walks = 0;            ///< straight walks toward a Steiner point
+    std::size_t walkSteps = 0;        ///< faces crossed by those walks (the cost of point location)
 };
 
 struct IncrementalRefinementResult {
