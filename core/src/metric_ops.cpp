@@ -12,12 +12,27 @@
 
 namespace riemesh::core {
 
+namespace {
+
+/// The spectral max(S, Id) of a symmetric S (eigenvalues below 1 raised to 1, same
+/// eigenvectors), without trigonometry: with eigenvalues s1 <= s2 and 1 between them, Id plus
+/// (s2 - 1) times the projector (S - s1 Id) / (s2 - s1) onto the eigenvector of s2.
+Tensor2 atLeastIdentity(const Tensor2& s) {
+    const double half = 0.5 * (s.m11 + s.m22), rad = std::hypot(0.5 * (s.m11 - s.m22), s.m12);
+    const double s1 = half - rad, s2 = half + rad;
+    if (s1 >= 1) return s;
+    if (s2 <= 1) return Tensor2::identity();
+    const double f = (s2 - 1) / (s2 - s1);
+    return {1 + f * (s.m11 - s1), f * s.m12, 1 + f * (s.m22 - s1)};
+}
+
+}  // namespace
+
 Tensor2 intersectMetrics(const Tensor2& a, const Tensor2& b) {
     // In the basis of a^{-1/2}: a becomes Id, b becomes S; keep the larger of 1 and S's eigenvalues.
     const Eigen::Matrix2d h = a.sqrt().matrix();
     const Eigen::Matrix2d hi = h.inverse();
-    const TensorEigen s = Tensor2::fromMatrix(hi * b.matrix() * hi).eigen();
-    const Tensor2 d = Tensor2::fromEigen(std::max(1.0, s.l1), std::max(1.0, s.l2), s.angleRad);
+    const Tensor2 d = atLeastIdentity(Tensor2::fromMatrix(hi * b.matrix() * hi));
     return Tensor2::fromMatrix(h * d.matrix() * h);
 }
 
@@ -153,7 +168,8 @@ std::vector<std::vector<int>> vertexNeighbours(const TriMesh& mesh) {
 
 /// The patch of v: its 1-ring, grown ring by ring (at most 4 rings) while it has fewer than 6 vertices.
 std::vector<int> patchOf(const std::vector<std::vector<int>>& nb, int v) {
-    std::vector<int> p = nb[std::size_t(v)];
+    const std::vector<int>& p = nb[std::size_t(v)];  // sorted (from the sorted edge list)
+    if (p.size() >= 6) return p;
     std::set<int> grown(p.begin(), p.end());
     for (int ring = 1; ring < 4 && grown.size() < 6; ++ring) {
         for (int w : std::vector<int>(grown.begin(), grown.end()))
@@ -310,29 +326,40 @@ std::vector<Tensor2> lpMetric(const std::vector<Tensor2>& hessians, const std::v
     }
     if (!(largest > 0)) largest = 1;  // a linear field: every direction equally (un)important
     const double floor = o.relativeFloor * largest;
-    // M_i = D s_i |H_i|, s_i = det(|H_i|)^(-1/(2p+2)).
-    std::vector<Tensor2> base(hessians.size());
+    // M_i = D s_i |H_i|, s_i = det(|H_i|)^(-1/(2p+2)): its eigen-decomposition, computed once.
+    std::vector<TensorEigen> base(hessians.size());
     for (std::size_t i = 0; i < hessians.size(); ++i) {
         const Tensor2 a = absoluteHessian(hessians[i], floor, std::numeric_limits<double>::infinity());
-        base[i] = a * std::pow(a.det(), -1 / (2 * o.p + 2));
+        base[i] = (a * std::pow(a.det(), -1 / (2 * o.p + 2))).eigen();
     }
     const double lmin = std::isfinite(o.hmax) ? 1 / (o.hmax * o.hmax) : 0;
     const double lmax = o.hmin > 0 ? 1 / (o.hmin * o.hmin) : std::numeric_limits<double>::infinity();
+    const double r2 = o.maxAnisotropy * o.maxAnisotropy;
+    // The eigenvalues of M_i for the scale d, sizes clamped and the anisotropy capped.
+    const auto eigenvalues = [&](std::size_t i, double d) {
+        const double l1 = std::clamp(base[i].l1 * d, lmin, lmax), l2 = std::clamp(base[i].l2 * d, lmin, lmax);
+        return std::pair{std::isfinite(r2) && l2 > r2 * l1 ? l2 / r2 : l1, l2};
+    };
     std::vector<Tensor2> m(base.size());
-    // M for the scale d, sizes clamped and anisotropy capped; returns the complexity.
-    const auto scaled = [&](double d) {
+    const auto build = [&](double d) {
+        for (std::size_t i = 0; i < base.size(); ++i) {
+            const auto [l1, l2] = eigenvalues(i, d);
+            m[i] = Tensor2::fromEigen(l1, l2, base[i].angleRad);
+        }
+    };
+    // The complexity for the scale d.
+    const auto complexity = [&](double d) {
         double c = 0;
         for (std::size_t i = 0; i < base.size(); ++i) {
-            m[i] = absoluteHessian(base[i] * d, lmin, lmax);
-            if (std::isfinite(o.maxAnisotropy)) {
-                const TensorEigen e = m[i].eigen();
-                const double r2 = o.maxAnisotropy * o.maxAnisotropy;
-                if (e.l2 > r2 * e.l1) m[i] = Tensor2::fromEigen(e.l2 / r2, e.l2, e.angleRad);
-            }
-            c += area[i] * std::sqrt(m[i].det());
+            const auto [l1, l2] = eigenvalues(i, d);
+            c += area[i] * std::sqrt(l1 * l2);
         }
         if (!(c > 0)) throw InputError("Lp metric: the domain has no area");
         return c;
+    };
+    const auto scaled = [&](double d) {
+        build(d);
+        return complexity(d);
     };
     // D by fixed point: the size bounds change the complexity (and the error), so rescale until
     // it is the target. Without bounds both are proportional to D (the error to 1 / D): one step.
@@ -361,10 +388,11 @@ std::vector<Tensor2> lpMetric(const std::vector<Tensor2>& hessians, const std::v
     }
     const double target = o.vertices * std::sqrt(3.0) / 2;
     for (int it = 0; it < 30; ++it) {
-        const double c = scaled(d);
+        const double c = complexity(d);
         if (std::abs(c / target - 1) < 1e-6) break;
         d *= target / c;
     }
+    build(d);
     return m;
 }
 
@@ -414,14 +442,24 @@ double metricComplexity(const MeshMetric& metric) {
 }
 
 std::vector<std::array<int, 2>> boundaryEdges(const TriMesh& mesh) {
-    std::vector<std::array<int, 2>> directed;
-    directed.reserve(3 * mesh.triangles.size());
+    // The directed edges bucketed by their first vertex (counting sort, each bucket sorted):
+    // (a, b) is on the boundary when b's bucket has no (b, a).
+    const std::size_t n = mesh.vertices.size();
+    std::vector<int> start(n + 1, 0), to(3 * mesh.triangles.size());
     for (const auto& t : mesh.triangles)
-        for (int k = 0; k < 3; ++k) directed.push_back({t[k], t[(k + 1) % 3]});
-    std::sort(directed.begin(), directed.end());
+        for (int v : t) ++start[std::size_t(v) + 1];
+    for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) to[std::size_t(fill[std::size_t(t[k])]++)] = t[(k + 1) % 3];
+    for (std::size_t v = 0; v < n; ++v) std::sort(to.begin() + start[v], to.begin() + start[v + 1]);
     std::vector<std::array<int, 2>> out;
-    for (const auto& [a, b] : directed)
-        if (!std::binary_search(directed.begin(), directed.end(), std::array{b, a})) out.push_back({a, b});
+    for (std::size_t a = 0; a < n; ++a)
+        for (int i = start[a]; i < start[a + 1]; ++i) {
+            const int b = to[std::size_t(i)];
+            if (!std::binary_search(to.begin() + start[std::size_t(b)], to.begin() + start[std::size_t(b) + 1], int(a)))
+                out.push_back({int(a), b});
+        }
     return out;
 }
 

@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
@@ -156,6 +158,30 @@ core::Domain splitSegments(const core::Domain& domain, const core::MetricField& 
     return core::Domain(std::move(d));
 }
 
+double meshCanvasSpacing(const core::MeshMetric& metric) {
+    const core::TriMesh& mesh = metric.mesh();
+    const std::size_t n = mesh.vertices.size();
+    std::vector<double> shortest(n, std::numeric_limits<double>::infinity());
+    for (const auto& tri : mesh.triangles)
+        for (std::size_t k = 0; k < 3; ++k) {
+            const std::size_t a = std::size_t(tri[k]), b = std::size_t(tri[(k + 1) % 3]);
+            if (a >= n || b >= n) continue;
+            const double l = (mesh.vertices[a] - mesh.vertices[b]).norm();
+            shortest[a] = std::min(shortest[a], l);
+            shortest[b] = std::min(shortest[b], l);
+        }
+    double needed = std::numeric_limits<double>::infinity();
+    for (std::size_t v = 0; v < n; ++v)
+        needed = std::min(needed, 0.5 * std::max(1 / std::sqrt(metric.vertex(v).eigen().l2), shortest[v]));
+    core::Point2 lo = mesh.vertices.front(), hi = lo;
+    for (const core::Point2& p : mesh.vertices) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    }
+    const double box = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+    return std::clamp(needed, box / 2048, box / 256);
+}
+
 namespace {
 constexpr core::EnumName<AdaptMethod> kMethodNames[] = {{AdaptMethod::Mesher, "mesher"},
                                                         {AdaptMethod::Remesh, "remesh"}};
@@ -175,7 +201,20 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+/// Wall clock and processor time since construction.
+struct PartTimer {
+    Clock::time_point wall = Clock::now();
+    std::clock_t cpu = std::clock();
+    /// Stores both in `wallSeconds` and `cpuSeconds` and restarts.
+    void lap(double& wallSeconds, double& cpuSeconds) {
+        const Clock::time_point w = Clock::now();
+        const std::clock_t c = std::clock();
+        wallSeconds = std::chrono::duration<double>(w - wall).count();
+        cpuSeconds = double(c - cpu) / CLOCKS_PER_SEC;
+        wall = w;
+        cpu = c;
+    }
+};
 
 /// The adaptation metric on `mesh` (r.metric) with its predictions and gradation figures: the
 /// Lp metric of the field, intersected and graded, rescaled while the prediction of the result
@@ -228,7 +267,7 @@ void designMetric(const core::TriMesh& mesh, const std::vector<double>& values,
 
 AdaptResult adaptMesh(const core::TriMesh& mesh, const std::vector<double>& values,
                       const std::vector<core::MeshMetric>& intersectWith, const AdaptOptions& o) {
-    const Clock::time_point start = Clock::now();
+    PartTimer whole, part;
     AdaptResult r;
     if (!(o.maxAnisotropy >= 1)) throw core::InputError("adapt: maxAnisotropy must be >= 1");
     for (const core::MeshMetric& other : intersectWith)
@@ -236,11 +275,11 @@ AdaptResult adaptMesh(const core::TriMesh& mesh, const std::vector<double>& valu
             throw core::InputError("adapt: a metric to intersect with has " + std::to_string(other.tensors().size()) +
                                    " tensors for the mesh's " + std::to_string(mesh.vertices.size()) + " vertices");
     designMetric(mesh, values, intersectWith, o, r);
-    r.seconds.metric = secondsSince(start);
-    Clock::time_point t0 = Clock::now();
-    r.gridMetric = r.metric.toGrid(r.metric.canvasFor(o.canvasSpacing));
-    r.seconds.grid = secondsSince(t0);
-    t0 = Clock::now();
+    part.lap(r.seconds.metric, r.cpuSeconds.metric);
+    const double spacing =
+        o.canvasSpacing > 0 || o.method == AdaptMethod::Remesh ? o.canvasSpacing : meshCanvasSpacing(r.metric);
+    r.gridMetric = r.metric.toGrid(r.metric.canvasFor(spacing));
+    part.lap(r.seconds.grid, r.cpuSeconds.grid);
     if (o.method == AdaptMethod::Remesh) {
         r.mesh = r.metric.mesh();
         MeshOptimizationOptions steps = o.mesher.steps;
@@ -255,14 +294,23 @@ AdaptResult adaptMesh(const core::TriMesh& mesh, const std::vector<double>& valu
         r.mesh = std::move(r.mesher.mesh);
         r.mesher.mesh = {};
     }
-    r.seconds.mesh = secondsSince(t0);
-    t0 = Clock::now();
-    const core::QualityReport q = core::measureQuality(r.mesh, &r.gridMetric, {.targetLength = 1.0});
+    part.lap(r.seconds.mesh, r.cpuSeconds.mesh);
+    // The last optimisation steps measured the output in the same metric: at length 1, reuse that.
+    const double stepsLength = o.mesher.steps.qualityTargetLength;
+    const double length = stepsLength > 0                                                 ? stepsLength
+                          : o.method == AdaptMethod::Remesh || !(o.mesher.targetEdge > 0) ? 1.0
+                                                                                          : o.mesher.targetEdge;
+    const std::optional<MeshOptimizationResult>& last = o.method == AdaptMethod::Remesh ? r.remesh
+                                                        : r.mesher.repair               ? r.mesher.repair
+                                                                                        : r.mesher.optimization;
+    core::QualityReport own;
+    if (!last || length != 1.0) own = core::measureQuality(r.mesh, &r.gridMetric, {.targetLength = 1.0});
+    const core::QualityReport& q = last && length == 1.0 ? last->after : own;
     r.unitEdgeShare = q.shareEdgesNearTarget;
     r.meanQuality = q.q.mean;
     r.minQuality = q.q.min;
-    r.seconds.quality = secondsSince(t0);
-    r.seconds.total = secondsSince(start);
+    part.lap(r.seconds.quality, r.cpuSeconds.quality);
+    whole.lap(r.seconds.total, r.cpuSeconds.total);
     return r;
 }
 

@@ -220,3 +220,17 @@ TEST(Adapt, CoarseLevelsCoarsenFirstAndKeepTheBoundaryAndConformity) {
     core::TriMesh copy = mesh;
     EXPECT_THROW(refine::optimizeMesh(copy, &r.gridMetric, bad), core::InputError);
 }
+
+TEST(Adapt, MeshCanvasSpacingIsHalfTheLargerOfTheFinestSizeAndTheShortestEdge) {
+    const core::TriMesh mesh = test::squareMesh(200);  // edges of 0.005 (and diagonals)
+    const auto spacingFor = [&](double finest) {
+        std::vector<core::Tensor2> t;
+        for (const core::Point2& p : mesh.vertices)
+            t.push_back(core::Tensor2::fromSizes(finest + 0.1 * p.x(), 0.05, 0.3));
+        return refine::meshCanvasSpacing(core::MeshMetric(mesh, t));
+    };
+    EXPECT_NEAR(spacingFor(0.004), 0.0025, 1e-12);    // the edges bound it: half of 0.005
+    EXPECT_NEAR(spacingFor(1e-6), 0.0025, 1e-12);     // however small the sizes
+    EXPECT_NEAR(spacingFor(0.006), 0.003, 1e-12);     // sizes above the edges: half the finest size
+    EXPECT_NEAR(spacingFor(0.02), 1.0 / 256, 1e-15);  // but at most side / 256
+}

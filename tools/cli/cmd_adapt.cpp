@@ -27,16 +27,28 @@ struct AdaptArgs {
     std::vector<std::string> intersect;
 };
 
+/// With -v: one part's wall clock and processor time (on stderr).
+void reportPart(const Context& ctx, const std::string& name, double wall, double cpu) {
+    char line[48];
+    std::snprintf(line, sizeof line, " (cpu %.3f s)", cpu);
+    Stage::report(ctx, "adapt: " + name + line, wall);
+}
+
+/// With -v: the optimisation steps of the mesher or of --method remesh.
+void reportSteps(const refine::MeshOptimizationResult& r, const Context& ctx) {
+    for (const refine::OptimizationStepRecord& s : r.steps)
+        reportPart(ctx, refine::toString(s.step), s.seconds, s.cpuSeconds);
+}
+
 /// With -v: the time of each part of the step and, for --method remesh, what each remeshing
 /// round did (on stderr).
 void reportParts(const refine::AdaptResult& r, const Context& ctx) {
-    Stage::report(ctx, "adapt: metric", r.seconds.metric);
+    reportPart(ctx, "metric", r.seconds.metric, r.cpuSeconds.metric);
     writeLines(stderr, "riemesh: adapt: " + std::to_string(r.normalisationRounds) + " normalisation rounds, " +
                            std::to_string(r.gradation.sweeps) + " gradation sweeps in the last\n");
-    Stage::report(ctx, "adapt: metric on the canvas", r.seconds.grid);
+    reportPart(ctx, "metric on the canvas", r.seconds.grid, r.cpuSeconds.grid);
     if (r.remesh) {
-        for (const refine::OptimizationStepRecord& s : r.remesh->steps)
-            Stage::report(ctx, std::string("adapt: ") + refine::toString(s.step), s.seconds);
+        reportSteps(*r.remesh, ctx);
         const auto rounds = [&](const refine::RemeshResult& remesh, const char* level) {
             for (const refine::RemeshRound& round : remesh.rounds)
                 writeLines(stderr, std::string("riemesh: adapt: remesh round (") + level +
@@ -47,9 +59,12 @@ void reportParts(const refine::AdaptResult& r, const Context& ctx) {
         for (const refine::RemeshResult& coarse : r.remesh->coarseRemesh) rounds(coarse, "coarse level");
         if (r.remesh->remesh) rounds(*r.remesh->remesh, "target");
     } else {
-        Stage::report(ctx, "adapt: mesher", r.seconds.mesh);
+        reportPart(ctx, "mesher", r.seconds.mesh, r.cpuSeconds.mesh);
+        Stage::report(ctx, "adapt: mesher: refinement", r.mesher.seconds.refine);
+        if (r.mesher.optimization) reportSteps(*r.mesher.optimization, ctx);
+        if (r.mesher.repair) reportSteps(*r.mesher.repair, ctx);
     }
-    Stage::report(ctx, "adapt: quality", r.seconds.quality);
+    reportPart(ctx, "quality", r.seconds.quality, r.cpuSeconds.quality);
 }
 
 void run(const AdaptArgs& a, const Context& ctx) {

@@ -22,6 +22,14 @@ namespace riemesh::refine {
 /// inside: the boundary vertices of the adapted mesh are then where the metric wants them.
 core::Domain splitSegments(const core::Domain& domain, const core::MetricField& metric, double length = 1);
 
+/// The canvas spacing of an adaptation step's mesher (physical units): the minimum over the
+/// vertices of half the larger of the vertex's finest metric size (1/sqrt(l2)) and its shortest
+/// edge, clamped to [1/2048, 1/256] of the longer side of the mesh's bounding box. The
+/// interpolant varies no faster than the mesh (finer nodes only sample its linear pieces), and a
+/// unit mesh of the metric sees nothing below its sizes. From a uniform 317 x 317 mesh it gives
+/// 633 x 633 nodes where MeshMetric::canvasFor gives 2049 x 2049, with the same quality figures.
+double meshCanvasSpacing(const core::MeshMetric& metric);
+
 /// The mesher of an adaptation step: unitMeshRecipe() with small-angle protecting balls of at
 /// most one unit (boundary.maxBallRadius = 1). The boundary of the domain then has long
 /// straight segments, and the adapted metric at a corner is often anisotropic enough to make its
@@ -52,7 +60,9 @@ struct AdaptOptions {
     bool normaliseResult = true;
     int maxNormalisationRounds = 8;  ///< rounds of that rescaling (>= 1)
     double boundaryTolerance = 0;    ///< boundaryDomain's tolerance, physical units (0 = straight runs only)
-    double canvasSpacing = 0;        ///< spacing of the grid the metric is sampled on (0 = MeshMetric::canvasFor)
+    /// Spacing of the grid the metric is sampled on, physical units (0 = meshCanvasSpacing for the
+    /// Mesher, MeshMetric::canvasFor for Remesh)
+    double canvasSpacing = 0;
     DomainMeshOptions mesher = adaptMeshRecipe();  ///< the mesher and its optimisation steps
     /// Mesher (the default) or Remesh: no canvas refinement, so much faster on large meshes
     /// (the steps alone; the input's boundary vertices slide along it and collapse away).
@@ -64,7 +74,7 @@ struct AdaptOptions {
     std::vector<double> coarseLevels = {8, 4, 2};
 };
 
-/// Wall-clock seconds of the parts of an adaptation step.
+/// Seconds of the parts of an adaptation step (wall clock, or processor time).
 struct AdaptSeconds {
     double metric = 0;   ///< recovered Hessian, Lp metric, intersection, gradation, normalisation rounds
     double grid = 0;     ///< sampling the metric on the canvas (MeshMetric::toGrid)
@@ -90,7 +100,8 @@ struct AdaptResult {
     double unitEdgeShare = 0;                      ///< share of edges of metric length in [1/sqrt 2, sqrt 2]
     double meanQuality = 0;                        ///< mean q of the triangles in the metric
     double minQuality = 0;
-    AdaptSeconds seconds;
+    AdaptSeconds seconds;     ///< wall clock
+    AdaptSeconds cpuSeconds;  ///< processor time (std::clock: the whole process)
 };
 
 /// The domain a mesh covers: its boundary loops as segments (markers from the mesh's
