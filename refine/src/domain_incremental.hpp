@@ -19,4 +19,22 @@ bool incrementalApplies(const core::MetricField* metric, const DomainMeshOptions
 void meshDomainIncrementally(const core::Domain& domain, const core::MetricField* metric,
                              const DomainMeshOptions& options, const RefinementOptions& bounds, DomainMeshResult& res);
 
+/// Lloyd's start from the incremental refinement (no canvas).
+struct LloydSeed {
+    std::vector<MeshPoint> points;  ///< the refined points (input vertices first, index = vertex index)
+    /// Per point: pinned during Lloyd (the boundary points of the triangles next to a small angle).
+    std::vector<char> fixed;
+    double maxCircumradius = 0;  ///< the U* of the seed (calibrated when DomainMeshOptions::calibrateSize)
+    std::size_t triangles = 0;   ///< triangles of the seed's mesh
+    std::size_t boundarySplits = 0, steinerPoints = 0;  ///< of the seed's refinement
+};
+
+/// Refines incrementally with `bounds` (as meshDomainIncrementally); with a size and
+/// calibrateSize, first once at options.sizeFactor, then again at the factor rescaled by
+/// sqrt(T / T*) (clamped to [1.1, 2]), as the canvas path calibrates. Sets res.idealTriangles.
+/// Throws InputError as meshDomainIncrementally.
+LloydSeed incrementalLloydSeed(const core::Domain& domain, const core::MetricField* metric,
+                               const DomainMeshOptions& options, const RefinementOptions& bounds,
+                               DomainMeshResult& res);
+
 }  // namespace riemesh::refine

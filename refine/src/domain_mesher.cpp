@@ -29,6 +29,17 @@ constexpr double kSteeringNodesPerEdge = 1.0;
 /// point count: 1.5 (the rotating-metric unit mesh loses 0.2 % of its unit edges at 1).
 constexpr double kLloydSteeringNodesPerEdge = 1.5;
 
+/// Lloyd's canvas when the incremental refinement seeds it (the metric turns slowly): 2.5 nodes
+/// per target edge (BAMG square: 99.5 % unit edges after Lloyd at 2.5 and at 3, 99.3-99.4 % at 2).
+constexpr double kLloydNodesPerEdgeIncremental = 2.5;
+/// The incremental refinement seeds Lloyd when the metric's axes turn by at most this over one
+/// target edge (radians; the BAMG square 6.4 degrees, the rotating-metric test 12.7 degrees, where
+/// the incremental seed ends at 92.5 % unit edges after Lloyd against 95.5 % from the canvas's).
+constexpr double kMaxSeedTurnPerEdge = 9.0 * 3.14159265358979323846 / 180;
+/// Nodes whose metric axes differ by less than this ratio (sqrt of the eigenvalue ratio) have no
+/// direction to turn: they are left out of the turn.
+constexpr double kMinTurnAnisotropy = 2.0;
+
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 RefinementOptions refinementOptions(const DomainMeshOptions& o) {
@@ -96,6 +107,34 @@ double metricArea(const DomainCanvas& cv) {
     return a * h * h;
 }
 
+/// The largest turn of the metric's axes over one target edge L (radians): at canvas nodes
+/// inside the domain whose right and upper neighbours are anisotropic too (kMinTurnAnisotropy),
+/// the turn rate (the norm of the angles to those two neighbours between the cheap directions,
+/// per spacing) times the physical length of a unit edge along the cheap direction
+/// (L / sqrt(l1)). 0 for a constant metric.
+double maxTurnPerEdge(const DomainCanvas& cv, double targetEdge) {
+    if (cv.constantMetric) return 0;
+    const core::GridGeometry& g = cv.geometry();
+    std::vector<core::TensorEigen> e(g.size());
+    for (std::size_t k = 0; k < g.size(); ++k)
+        if (cv.inside[k]) e[k] = cv.metric.node(k).eigen();
+    auto anisotropic = [&](std::size_t k) {
+        return cv.inside[k] && e[k].l2 >= kMinTurnAnisotropy * kMinTurnAnisotropy * e[k].l1;
+    };
+    auto turn = [&](std::size_t k, std::size_t j) {  // radians between the cheap directions
+        return std::acos(std::min(1.0, std::abs(e[k].e1.dot(e[j].e1))));
+    };
+    double worst = 0;
+    for (int r = 0; r + 1 < g.height; ++r)
+        for (int c = 0; c + 1 < g.width; ++c) {
+            const std::size_t k = g.index(r, c), right = g.index(r, c + 1), up = g.index(r + 1, c);
+            if (!anisotropic(k) || !anisotropic(right) || !anisotropic(up)) continue;
+            const double rate = std::hypot(turn(k, right), turn(k, up)) / g.spacing;  // radians per length
+            worst = std::max(worst, rate * targetEdge / std::sqrt(std::min({e[k].l1, e[right].l1, e[up].l1})));
+        }
+    return worst;
+}
+
 /// Per-face bounds: each region's max area, and U* from the --region-size of its attribute.
 void faceBounds(const core::Domain& domain, const DomainMeshOptions& o, RefinementOptions& r) {
     const std::size_t nf = domain.faces().size();
@@ -126,8 +165,7 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
     RefinementOptions ro = refinementOptions(options);
     faceBounds(domain, options, ro);
     if (options.lloydIterations < 0) throw InputError("Lloyd iterations must be >= 0");
-    if (!(options.lloydCoarseShare >= 0 && options.lloydCoarseShare < 1))
-        throw InputError("Lloyd coarse share must be in [0, 1)");
+    if (options.lloydFineIterations < 0) throw InputError("Lloyd fine iterations must be >= 0");
     requireWithinBudget(estimateMeshSize(domain, metric, options), options);
     DomainMeshResult res;
     res.maxRadiusEdge = ro.maxRadiusEdge;
@@ -146,15 +184,21 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
     // A canvas that only steers a refinement (staleness, sizes; the triangulation is exact) needs
     // about one node per target edge: the refinement without Lloyd, the size calibration and the
     // refinement after Lloyd use it.
-    // Lloyd's energy and centres, and the refinement that seeds Lloyd (its start decides where
-    // Lloyd ends when the metric turns fast), get the requested resolution
-    // (CanvasOptions::nodesPerEdge), a second canvas built only when Lloyd runs.
+    // Lloyd's energy and centres, and the canvas refinement that seeds Lloyd where the metric
+    // turns fast (its start decides where Lloyd ends there), get the requested resolution
+    // (CanvasOptions::nodesPerEdge), a second canvas built only when Lloyd runs; where the
+    // metric turns slowly the incremental refinement seeds Lloyd and its canvas has at most
+    // kLloydNodesPerEdgeIncremental nodes per edge.
     CanvasOptions lloydCo = co;
     if (co.spacing <= 0)
         co.nodesPerEdge =
             std::min(co.nodesPerEdge, options.lloydIterations > 0 ? kLloydSteeringNodesPerEdge : kSteeringNodesPerEdge);
     auto t = Clock::now();
     const DomainCanvas canvas = makeDomainCanvas(domain, metric, co);
+    const bool seedIncrementally = options.lloydIterations > 0 && (canvas.constantMetric || options.targetEdge > 0) &&
+                                   maxTurnPerEdge(canvas, options.targetEdge) <= kMaxSeedTurnPerEdge &&
+                                   BoundarySampling(domain, options.boundary, metric).apices().empty();
+    if (seedIncrementally) lloydCo.nodesPerEdge = std::min(lloydCo.nodesPerEdge, kLloydNodesPerEdgeIncremental);
     std::optional<DomainCanvas> own;
     if (options.lloydIterations > 0 && lloydCo.spacing <= 0 && lloydCo.nodesPerEdge > co.nodesPerEdge)
         own = makeDomainCanvas(domain, metric, lloydCo);
@@ -168,43 +212,54 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
     const DomainMeshOptions budgeted = withRunawayBudget(options, res.idealTriangles, canvas.constantMetric);
     ro.maxPoints = budgeted.maxPoints;
     RefinementOptions ro2 = ro;
-    if (options.targetEdge > 0 && options.calibrateSize && options.lloydIterations > 0) {
-        RefinementOptions seed = ro;
-        seed.tensor = TriangleTensor::CornerMean;
-        DelaunayRefiner first(domain, canvas, seed);
-        runRefiner(first, budgeted, "refinement (size calibration)", t0);
-        const double f = std::clamp(
-            options.sizeFactor * std::sqrt(double(first.mesh().triangles.size()) / std::max(res.idealTriangles, 1.0)),
-            1.1, 2.0);
-        ro2.maxCircumradius = f * options.targetEdge / std::sqrt(3.0);
-        res.maxCircumradius = ro2.maxCircumradius;
-    }
-    // A refinement that only seeds Lloyd measures in the corner-mean tensor: smoother where the
-    // metric turns, a better start (the refinement after Lloyd measures at the centroid).
-    if (options.lloydIterations > 0) ro2.tensor = TriangleTensor::CornerMean;
-    DelaunayRefiner refiner(domain, lloydCanvas, ro2);
-    res.stop = runRefiner(refiner, budgeted, "refinement", t0);
-    res.refinement = refiner.stats();
-    res.canvasBytes = refiner.memoryBytes() + canvas.geometry().size() * (sizeof(core::Tensor2) + 2) +
+    std::unique_ptr<DelaunayRefiner> refiner;
+    std::vector<MeshPoint> start;
+    std::vector<char> fixed;
+    res.canvasBytes = canvas.geometry().size() * (sizeof(core::Tensor2) + 2) +
                       (own ? own->geometry().size() * (sizeof(core::Tensor2) + 2) : 0);
+    if (seedIncrementally) {
+        const double ideal = res.idealTriangles;
+        LloydSeed seed = incrementalLloydSeed(domain, metric, budgeted, ro, res);
+        res.idealTriangles = ideal;  // measured on the canvas, as the canvas path does
+        ro2.maxCircumradius = res.maxCircumradius = seed.maxCircumradius;
+        res.refinement.boundarySplits = seed.boundarySplits;
+        res.refinement.triplePoints = seed.steinerPoints;
+        start = std::move(seed.points);
+        fixed = std::move(seed.fixed);
+    } else {
+        if (options.targetEdge > 0 && options.calibrateSize && options.lloydIterations > 0) {
+            RefinementOptions seed = ro;
+            seed.tensor = TriangleTensor::CornerMean;
+            DelaunayRefiner first(domain, canvas, seed);
+            runRefiner(first, budgeted, "refinement (size calibration)", t0);
+            const double f = std::clamp(options.sizeFactor * std::sqrt(double(first.mesh().triangles.size()) /
+                                                                       std::max(res.idealTriangles, 1.0)),
+                                        1.1, 2.0);
+            ro2.maxCircumradius = f * options.targetEdge / std::sqrt(3.0);
+            res.maxCircumradius = ro2.maxCircumradius;
+        }
+        // A refinement that only seeds Lloyd measures in the corner-mean tensor: smoother where the
+        // metric turns, a better start (the refinement after Lloyd measures at the centroid).
+        if (options.lloydIterations > 0) ro2.tensor = TriangleTensor::CornerMean;
+        refiner = std::make_unique<DelaunayRefiner>(domain, lloydCanvas, ro2);
+        res.stop = runRefiner(*refiner, budgeted, "refinement", t0);
+        res.refinement = refiner->stats();
+        res.canvasBytes += refiner->memoryBytes();
+        start = refiner->points();
+        fixed.assign(start.size(), 0);
+        for (std::size_t i = 0; i < fixed.size(); ++i)
+            fixed[i] = start[i].kind != PointKind::Interior && refiner->boundary().inProtectingBall(start[i].position);
+    }
     res.seconds.refine = since(t);
-    const DelaunayRefiner* last = &refiner;
+    const DelaunayRefiner* last = refiner.get();
 
     DelaunayRefiner* again = nullptr;
     std::unique_ptr<DelaunayRefiner> second;
     if (options.lloydIterations > 0) {
         t = Clock::now();
-        std::vector<char> fixed(refiner.points().size(), 0);
-        for (std::size_t i = 0; i < fixed.size(); ++i)
-            fixed[i] = refiner.points()[i].kind != PointKind::Interior &&
-                       refiner.boundary().inProtectingBall(refiner.points()[i].position);
         LloydOptions lo;
-        lo.maxIterations = options.lloydIterations;
         res.lloydCanvas = lloydCanvas.geometry();
-        int coarse = 0;
-        if (own && options.lloydIterations >= 4)
-            coarse = int(std::floor(std::clamp(options.lloydCoarseShare, 0.0, 1.0) * options.lloydIterations));
-        std::vector<MeshPoint> start = refiner.points();
+        const int coarse = own ? std::max(0, options.lloydIterations - options.lloydFineIterations) : 0;
         auto iterate = [&](const DomainCanvas& cv, int iterations, int first) {
             lo.maxIterations = iterations;
             GeodesicLloyd lloyd(domain, cv, start, lo, fixed);
@@ -216,7 +271,12 @@ DomainMeshResult meshDomain(const core::Domain& domain, const core::MetricField*
             start = lloyd.points();
             return lloyd.result();
         };
+        // The coarse stage does not backtrack: a full step that finds no descent hands over to the
+        // fine canvas, whose finer distances may still descend (halving on the coarse canvas
+        // mostly ends in no descent anyway, at four marches).
+        lo.maxBacktracks = 0;
         if (coarse > 0) res.lloydCoarse = iterate(canvas, coarse, 0);
+        lo.maxBacktracks = LloydOptions{}.maxBacktracks;
         const int done = coarse > 0 ? res.lloydCoarse.iterations : 0;
         res.lloyd = iterate(lloydCanvas, options.lloydIterations - done, done);
         res.seconds.lloyd = since(t);

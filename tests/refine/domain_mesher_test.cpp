@@ -131,11 +131,9 @@ TEST(DomainMesher, BadInput) {
     o = {};
     o.targetEdge = -1;
     EXPECT_THROW(refine::meshDomain(dom, nullptr, o), core::InputError);
-    for (double share : {-0.1, 1.0}) {
-        o = {};
-        o.lloydCoarseShare = share;
-        EXPECT_THROW(refine::meshDomain(dom, nullptr, o), core::InputError) << share;
-    }
+    o = {};
+    o.lloydFineIterations = -1;
+    EXPECT_THROW(refine::meshDomain(dom, nullptr, o), core::InputError);
     o = {};
     const MetricField small = MetricField::euclidean(square(0, 5, 10));
     EXPECT_THROW(refine::meshDomain(dom, &small, o), core::InputError);

@@ -26,8 +26,8 @@
 // - BM_LetterMillion: samples/letter_a.poly at 28 degrees and about one million triangles:
 //   seconds and the peak of a forked child.
 // - BM_LloydSquare/C: the unit square with the benchmark metric on 201 x 201 nodes, size 1,
-//   10 Lloyd iterations (as `riemesh domain ... --size 1 --lloyd 10`); C = tenths of the
-//   iterations on the coarse steering canvas (0 = all on Lloyd's canvas, 6 = the default).
+//   10 Lloyd iterations (as `riemesh domain ... --size 1 --lloyd 10`); C = the iterations
+//   on Lloyd's canvas after the coarse stage (2 = the default, 10 = all on Lloyd's canvas).
 //   Counters: the Lloyd stage's seconds, re-marched nodes, unit-edge share and mean q.
 // - BM_LloydMarch/Q: one multi-source march of Lloyd's canvas of that square (606 x 606 nodes)
 //   from 1,541 random sources; Q = 0 the 4-ary lazy heap, 1 the radix heap.
@@ -297,7 +297,7 @@ void BM_LloydSquare(benchmark::State& state) {
     refine::DomainMeshOptions o;
     o.targetEdge = 1;
     o.lloydIterations = 10;
-    o.lloydCoarseShare = 0.1 * double(state.range(0));
+    o.lloydFineIterations = int(state.range(0));
     const refine::DomainMeshResult r = timeSquare(state, metric, o);
     const auto q = unitQuality(r, metric);
     state.counters["tri"] = double(r.mesh.triangles.size());
@@ -307,7 +307,7 @@ void BM_LloydSquare(benchmark::State& state) {
     state.counters["s_lloyd"] = r.seconds.lloyd;
     state.counters["remarched"] = double(r.lloyd.remarchedNodes + r.lloydCoarse.remarchedNodes);
 }
-BENCHMARK(BM_LloydSquare)->Arg(0)->Arg(6)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_LloydSquare)->Arg(2)->Arg(10)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_LloydMarch(benchmark::State& state) {
     const core::Domain dom = unitSquare();

@@ -12,11 +12,14 @@
 /// 2. Ruppert-style refinement on the canvas (delaunay_refinement.hpp) to the radius-edge bound
 ///    rho* (or min angle) and the size bound.
 /// 3. Optional geodesic Lloyd (geodesic_lloyd.hpp): corners and the protecting points of
-///    small angles stay, boundary points slide along their segment. Coarse to fine: the first
-///    iterations (lloydCoarseShare) run on the steering canvas, the rest on Lloyd's own.
-///    With Lloyd to follow, the refinement of step 2 only seeds it and measures triangles in
-///    the mean of their corner tensors (smoother where the metric turns fast: a better start,
-///    95.6% against 90.5% unit edges after Lloyd in the rotating-metric test).
+///    small angles stay, boundary points slide along their segment. Coarse to fine: the
+///    iterations before the last lloydFineIterations run on the steering canvas, the rest on
+///    Lloyd's own. Lloyd's seed: where the metric's axes turn by at most 9 degrees over one
+///    target edge and the domain has no small angle, the incremental refinement (no canvas,
+///    the size calibrated to T* within 2 %) and a Lloyd canvas of at most 2.5 nodes per edge;
+///    otherwise the refinement of step 2 on Lloyd's canvas, measuring triangles in the mean of
+///    their corner tensors (smoother where the metric turns fast: a better start, 95.6% against
+///    90.5% unit edges after Lloyd in the rotating-metric test).
 /// 4. After Lloyd, refinement runs again from the moved points, measuring at the centroid, so
 ///    the bounds of step 2 hold for the output too in the metric of core::measureQuality
 ///    (Lloyd may stretch a few triangles; usually few points are added).
@@ -85,10 +88,11 @@ struct DomainMeshOptions {
     /// global one. A region's max area (its .poly record) bounds its triangles' physical area.
     std::vector<std::pair<double, double>> regionSizes;
     int lloydIterations = 0;  ///< geodesic Lloyd iterations after refinement (0 = none)
-    /// Coarse-to-fine Lloyd: with at least 4 iterations and the automatic spacing, the first
-    /// floor(share x lloydIterations) run on the steering canvas (1.5 nodes per target edge,
-    /// about 4 times fewer nodes), the rest on Lloyd's canvas (unitless, in [0, 1); 0 = all fine).
-    double lloydCoarseShare = 0.6;
+    /// Coarse-to-fine Lloyd (automatic spacing): the last lloydFineIterations iterations run on
+    /// Lloyd's canvas, the ones before on the steering canvas (1.5 nodes per target edge, 3 to 4
+    /// times fewer nodes), which hands over early when a full step finds no descent there
+    /// (iterations, >= 0; lloydIterations or more = all fine).
+    int lloydFineIterations = 2;
     /// Point budget (points): meshDomain refuses at once when the estimate of the size
     /// (estimateMeshSize) exceeds it, and each refinement stops with an error when it reaches it.
     std::size_t maxPoints = 20'000'000;
