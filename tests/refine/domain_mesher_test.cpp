@@ -123,6 +123,39 @@ TEST(DomainMesher, AnisotropicRotatingUnitMesh) {
     expectUnitMesh(dom, metric, 0.95);
 }
 
+TEST(DomainMesher, AMildlyAnisotropicMetricSeedsLloydIncrementally) {
+    // A metric of ratio 1.6 (sizes 0.08 and 0.05, axes turning): no corner of the square is a
+    // small angle in it and the axes are too close to isotropic to count as turning, so the
+    // incremental refinement seeds Lloyd (no canvas rounds); the rotating-metric test above
+    // (ratio 10, 12.7 degrees per edge) is seeded on the canvas.
+    core::PolyData pd;
+    pd.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    pd.segments = {{0, 1, 1}, {1, 2, 1}, {2, 3, 1}, {3, 0, 1}};
+    const Domain dom(pd);
+    const MetricField metric = rotatingMetric(square(-0.1, 1.1, 61), 0.08, 0.05, 8);
+    refine::DomainMeshOptions o;
+    o.targetEdge = 1;
+    o.lloydIterations = 6;
+    const auto r = refine::meshDomain(dom, &metric, o);
+    EXPECT_EQ(r.refinement.rounds, 0u);  // the seed did not come from the canvas refinement
+    EXPECT_GT(r.refinement.triplePoints, 0u);
+    EXPECT_GT(r.rerefinement.rounds, 0u);  // the canvas refinement after Lloyd ran
+    expectConforming(dom, r.mesh);
+    const double ratio = double(r.mesh.triangles.size()) / r.idealTriangles;
+    EXPECT_GT(ratio, 0.9) << r.mesh.triangles.size() << " of " << r.idealTriangles;
+    EXPECT_LT(ratio, 1.15) << r.mesh.triangles.size() << " of " << r.idealTriangles;
+    ASSERT_GT(r.lloydCoarse.iterations + r.lloyd.iterations, 0);
+    for (const refine::LloydResult* l : {&r.lloydCoarse, &r.lloyd})
+        for (std::size_t k = 1; k < l->energy.size(); ++k) EXPECT_LE(l->energy[k], l->energy[k - 1]);
+    EXPECT_EQ(r.lloydCoarse.iterations + r.lloyd.iterations, 6);
+    core::QualityOptions qo;
+    qo.targetLength = 1;
+    const auto q = core::measureQuality(r.mesh, &metric, qo);
+    std::printf("mildly anisotropic metric: %zu triangles (T* %.0f), %.2f %% unit edges\n", r.mesh.triangles.size(),
+                r.idealTriangles, 100 * q.shareEdgesNearTarget);
+    EXPECT_GE(q.shareEdgesNearTarget, 0.9);
+}
+
 TEST(DomainMesher, BadInput) {
     const Domain dom = load("key.poly");
     refine::DomainMeshOptions o;
