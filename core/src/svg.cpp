@@ -8,11 +8,19 @@
 #include <algorithm>
 #include <cmath>
 #include <cctype>
-#include <cstdio>
+#include <charconv>
 
 namespace riemesh::core {
 
 namespace {
+
+/// Appends v with three decimals, the digits of printf's "%.3f" (std::to_chars rounds the
+/// same way), without a format string to parse.
+void appendFixed3(std::string& out, double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 3);
+    out.append(buf, r.ptr);
+}
 
 /// Maps physical coordinates into the pixel viewBox.
 struct Frame {
@@ -39,10 +47,16 @@ struct Frame {
     double y(const Point2& p) const {
         return yUp ? height - margin - (p.y() - lo.y()) * scale : margin + (p.y() - lo.y()) * scale;
     }
+    /// Appends "x,y" of p in the viewBox.
+    void appendXy(std::string& out, const Point2& p) const {
+        appendFixed3(out, x(p));
+        out += ',';
+        appendFixed3(out, y(p));
+    }
     std::string xy(const Point2& p) const {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%.3f,%.3f", x(p), y(p));
-        return buf;
+        std::string s;
+        appendXy(s, p);
+        return s;
     }
 };
 
@@ -57,9 +71,9 @@ const std::string& checkedColour(const std::string& c) {
 }
 
 std::string num(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3f", v);
-    return buf;
+    std::string s;
+    appendFixed3(s, v);
+    return s;
 }
 
 void header(std::ostream& out, const Frame& f) {
@@ -91,12 +105,18 @@ Frame meshBody(std::ostream& out, const TriMesh& mesh, const SvgOptions& o) {
     header(out, f);
     out << "<g stroke=\"" << checkedColour(o.stroke) << "\" stroke-width=\"" << num(o.strokeWidthPx)
         << "\" stroke-linejoin=\"round\" fill=\"" << checkedColour(o.fill) << "\">\n";
+    std::string line;  // one polygon, written at once
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         const auto& tri = mesh.triangles[t];
-        out << "<polygon points=\"" << f.xy(mesh.vertices[std::size_t(tri[0])]) << " "
-            << f.xy(mesh.vertices[std::size_t(tri[1])]) << " " << f.xy(mesh.vertices[std::size_t(tri[2])]) << "\"";
-        if (!o.triangleFill.empty()) out << " fill=\"" << checkedColour(o.triangleFill[t]) << "\"";
-        out << "/>\n";
+        line = "<polygon points=\"";
+        for (int j = 0; j < 3; ++j) {
+            if (j) line += ' ';
+            f.appendXy(line, mesh.vertices[std::size_t(tri[std::size_t(j)])]);
+        }
+        line += '"';
+        if (!o.triangleFill.empty()) line.append(" fill=\"").append(checkedColour(o.triangleFill[t])).append("\"");
+        line += "/>\n";
+        out.write(line.data(), std::streamsize(line.size()));
     }
     out << "</g>\n";
     if (!mesh.edges.empty()) {
@@ -152,7 +172,10 @@ void writeDomainSvg(std::ostream& out, const Domain& domain, const SvgOptions& o
     const Frame f(domain.vertices(), o);
     auto loopPath = [&](const DomainLoop& l) {
         std::string d = "M";
-        for (int v : l.vertices) d += " " + f.xy(domain.vertices()[std::size_t(v)]);
+        for (int v : l.vertices) {
+            d += ' ';
+            f.appendXy(d, domain.vertices()[std::size_t(v)]);
+        }
         return d + " Z";
     };
     header(out, f);
