@@ -232,9 +232,10 @@ private:
     std::vector<Moments> mom_;  ///< per triangle, current after every edit
     std::array<int, 3> lastSplit_{-1, -1, -1};
     std::vector<std::uint32_t> starStart_, star_;  ///< CSR: triangles around each vertex (buildStars)
-    PixelSplit split_;                             ///< pixel index to column and row
-    PixelList scratchPix_;                         ///< star pixels during a relocation trial
-    std::vector<int> scratchOwner_;                ///< their triangles
+    std::vector<std::int8_t> starSlot_;  ///< per triangle: its index in the star of a trial's vertex, -1 = not in it
+    PixelSplit split_;                   ///< pixel index to column and row
+    PixelList scratchPix_;               ///< star pixels during a relocation trial
+    std::vector<int> scratchOwner_;      ///< their triangles
     struct Trial {
         int v = -1;                      ///< vertex of the last relocation trial, -1 = none
         core::Point2 q{0, 0};            ///< its position

@@ -78,6 +78,7 @@ void PixelMesh::buildStars() {
         for (int v : tr) ++starStart_[std::size_t(v) + 1];
     for (std::size_t v = 0; v < pos_.size(); ++v) starStart_[v + 1] += starStart_[v];
     star_.assign(starStart_.back(), 0);
+    starSlot_.assign(tri_.size(), -1);
     std::vector<std::uint32_t> fill(starStart_.begin(), starStart_.end() - 1);
     for (std::size_t t = 0; t < tri_.size(); ++t)
         for (int v : tri_[t]) star_[fill[std::size_t(v)]++] = std::uint32_t(t);
@@ -226,6 +227,7 @@ bool PixelMesh::movedStarSums(int v, core::Point2 p, int n, const std::uint32_t*
             if (u != v && std::find(link, link + links, u) == link + links) link[links++] = u;
     const core::Point2 q = pos_[std::size_t(v)];
     const std::uint32_t stamp = stamp_;
+    for (int i = 0; i < n; ++i) starSlot_[s[i]] = std::int8_t(i);
     trialLeavers_ = 0;
     for (int l = 0; l < links; ++l)
         forEachPixelNear(
@@ -233,8 +235,9 @@ bool PixelMesh::movedStarSums(int v, core::Point2 p, int n, const std::uint32_t*
                 if (mark_[pixel] >= stamp) return;  // seen in this trial
                 mark_[pixel] = stamp;
                 const std::int32_t t = ownerOf_[pixel];
-                const int i = int(std::find(s, s + n, std::uint32_t(t)) - s);
-                if (t < 0 || i == n) return;
+                if (t < 0) return;
+                const int i = starSlot_[std::size_t(t)];
+                if (i < 0) return;
                 const double(&w)[3][3] = af[i].w;
                 // the test starOwner starts with, inlined: most pixels stay
                 const double w0 = w[0][0] + w[0][1] * x + w[0][2] * y, w1 = w[1][0] + w[1][1] * x + w[1][2] * y;
@@ -258,9 +261,11 @@ bool PixelMesh::movedStarSums(int v, core::Point2 p, int n, const std::uint32_t*
                     to.r[k][0] += val, to.r[k][1] += vx, to.r[k][2] += vy, to.ii += vv;
                 }
             });
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < n; ++i) {
+        starSlot_[s[i]] = -1;
         for (int a = 1; a < 3; ++a)
             for (int b = 0; b < a; ++b) raw[i].m[a][b] = raw[i].m[b][a];
+    }
     // the sums from the moments, with the affine functions re-expressed about p
     auto local = [&](const double* g, double* out) {
         out[0] = g[0] + g[1] * p.x() + g[2] * p.y(), out[1] = g[1], out[2] = g[2];
