@@ -60,7 +60,7 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
         const auto [added, flips] = insertBatch(pm, want, o);
         r.inserted += added;
         r.flips += flips;
-        r.mseHistory.push_back(pm.refit(o.fit));
+        r.mseHistory.push_back(pm.refit(o.fit, true));
         if (added == 0) break;
     }
     r.stop = o.flipRounds > 0 ? DataDependentStop::RoundLimit : DataDependentStop::NoFlips;
@@ -78,7 +78,7 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
             r.stop = DataDependentStop::Converged;
             break;
         }
-        r.mseHistory.push_back(pm.refit(o.fit));
+        r.mseHistory.push_back(pm.refit(o.fit, true));
     }
     const bool interpolate = o.fit.method == FitMethod::Interpolate;
     // A vertex is tried again only when it or a neighbour moved in the previous pass.
@@ -104,8 +104,10 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
         // the flips that a move can have made gaining are on the edges of the triangles it changed
         r.flips += pm.flipSweep(pm.edgesNear(moved), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
         active.swap(next);
-        r.mseHistory.push_back(pm.refit(o.fit));
+        r.mseHistory.push_back(pm.refit(o.fit, true));
     }
+    // the refits between the steps were rough: the final values are the exact fit
+    if (r.mseHistory.size() > 1) r.mseHistory.back() = pm.refit(o.fit);
     r.mesh = pm.toTriMesh();
     r.map = pm.toPixelMap();
     r.fit.channels = image.channels;

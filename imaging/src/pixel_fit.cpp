@@ -19,8 +19,9 @@ namespace riemesh::imaging::detail {
 
 namespace {
 
-/// Relative residual at which conjugate gradients stop (per channel, 2-norm).
-constexpr double kTolerance = 1e-7;
+/// Relative residual at which conjugate gradients stop (per channel, 2-norm), for an exact fit
+/// and for the rough refits between edit batches (the next batch moves the values again).
+constexpr double kTolerance = 1e-7, kRoughTolerance = 1e-5;
 constexpr int kMaxIterations = 1000;
 
 /// Symmetric 3 x 3 block of one triangle: m00 m01 m02 m11 m12 m22.
@@ -48,12 +49,13 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 
 /// Preconditioned conjugate gradients for A x = b from the given x.
 void conjugateGradients(const std::vector<std::array<int, 3>>& tri, const std::vector<Block>& blocks, double lambda,
-                        const std::vector<double>& diag, const std::vector<double>& b, std::vector<double>& x) {
+                        const std::vector<double>& diag, const std::vector<double>& b, std::vector<double>& x,
+                        double tolerance) {
     const std::size_t n = x.size();
     std::vector<double> r(n), z(n), p(n), q(n);
     multiply(tri, blocks, lambda, x, q);
     for (std::size_t i = 0; i < n; ++i) r[i] = b[i] - q[i];
-    const double stop = kTolerance * kTolerance * std::max(dot(b, b), 1e-300);
+    const double stop = tolerance * tolerance * std::max(dot(b, b), 1e-300);
     for (std::size_t i = 0; i < n; ++i) z[i] = r[i] / diag[i];
     p = z;
     double rz = dot(r, z);
@@ -73,7 +75,7 @@ void conjugateGradients(const std::vector<std::array<int, 3>>& tri, const std::v
 
 }  // namespace
 
-void PixelMesh::leastSquares(double regularisation) {
+void PixelMesh::leastSquares(double regularisation, bool rough) {
     const std::size_t nv = pos_.size(), ch = std::size_t(image_.channels);
     std::vector<Block> blocks(tri_.size(), Block{});
     std::vector<double> rhs(nv * ch, 0.0), diag(nv, 0.0);
@@ -97,15 +99,15 @@ void PixelMesh::leastSquares(double regularisation) {
             b[v] = rhs[v * ch + k] + lambda * sampleBilinear(image_, pos_[v].x(), pos_[v].y(), int(k));
             x[v] = values_[v * ch + k];
         }
-        conjugateGradients(tri_, blocks, lambda, diag, b, x);
+        conjugateGradients(tri_, blocks, lambda, diag, b, x, rough ? kRoughTolerance : kTolerance);
         for (std::size_t v = 0; v < nv; ++v) values_[v * ch + k] = x[v];
     }
 }
 
-double PixelMesh::refit(const FitOptions& fit) {
+double PixelMesh::refit(const FitOptions& fit, bool rough) {
     const std::size_t ch = std::size_t(image_.channels);
     if (fit.method == FitMethod::LeastSquares) {
-        leastSquares(fit.regularisation);
+        leastSquares(fit.regularisation, rough);
     } else {
         for (std::size_t v = 0; v < pos_.size(); ++v)
             for (std::size_t k = 0; k < ch; ++k)

@@ -105,8 +105,9 @@ public:
     std::size_t coveredPixels() const;
     /// Fits the vertex values anew (least squares: conjugate gradients started from the current
     /// values; interpolation: the image at each vertex) and refreshes the cached errors; returns
-    /// the mean squared error over covered pixels and channels.
-    double refit(const FitOptions& fit);
+    /// the mean squared error over covered pixels and channels. `rough` stops the least-squares
+    /// iterations at a relative residual of 1e-5 instead of 1e-7 (for refits between edit batches).
+    double refit(const FitOptions& fit, bool rough = false);
     /// Flips the edge k of triangle t (corner k to k+1) when the quad is convex, both new triangles
     /// have twice-area >= minDoubleArea and the squared error drops by more than minGain.
     /// Returns the error decrease (0 when not flipped).
@@ -162,7 +163,7 @@ private:
     /// computeMoments and the cached error of t (from them).
     void refresh(int t);
     /// Least-squares values by preconditioned conjugate gradients from the current ones.
-    void leastSquares(double regularisation);
+    void leastSquares(double regularisation, bool rough);
     double pixelError(long p, int t) const;
     /// Index of the triangle among `cands` that contains pixel p (the best one numerically).
     int owner(const core::Point2& q, const int* cands, int n) const;
