@@ -52,10 +52,7 @@ public:
     void reserve(std::size_t n) { words_.reserve(n * stride_); }
     Iterator begin() const { return {words_.data(), stride_}; }
     Iterator end() const { return {words_.data() + words_.size(), stride_}; }
-    void push(PixelEntry e) {
-        words_.push_back(e.at[0]);
-        for (std::size_t k = 1; k < stride_; ++k) words_.push_back(e.at[k]);
-    }
+    void push(PixelEntry e) { words_.insert(words_.end(), e.at, e.at + stride_); }
     /// Keeps, in order and in place, the entries e with keep(e) true (keep sees each entry at its
     /// place before the call, in order).
     template <class Keep>
