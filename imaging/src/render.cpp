@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 namespace riemesh::imaging {
 
@@ -74,9 +73,11 @@ std::vector<std::string> flatTriangleColours(const core::TriMesh& mesh, const st
                       3.0;
         const int b = byte(mean[0]), g = byte(channels == 3 ? mean[1] : mean[0]),
                   r = byte(channels == 3 ? mean[2] : mean[0]);
-        char buf[8];
-        std::snprintf(buf, sizeof buf, "#%02x%02x%02x", r, g, b);
-        out.emplace_back(buf);
+        // "#rrggbb" without a format string (the bytes of "#%02x%02x%02x")
+        static constexpr char kHex[] = "0123456789abcdef";
+        std::string& c = out.emplace_back(7, '#');
+        const int bytes[3] = {r, g, b};
+        for (std::size_t j = 0; j < 3; ++j) c[1 + 2 * j] = kHex[bytes[j] >> 4], c[2 + 2 * j] = kHex[bytes[j] & 15];
     }
     return out;
 }
