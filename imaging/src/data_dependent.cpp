@@ -83,24 +83,18 @@ DataDependentResult improveForImage(const core::TriMesh& mesh, const ImageValues
     const bool interpolate = o.fit.method == FitMethod::Interpolate;
     // A vertex is tried again only when it or a neighbour moved in the previous pass.
     std::vector<char> active(std::size_t(pm.vertexCount()), 1), next, moved;
-    // A vertex whose last relocation gained nothing skips the longest step: it seldom gains then.
-    std::vector<char> failed(active.size(), 0);
     for (int pass = 0; pass < o.relocationPasses; ++pass) {
         if (o.progress) o.progress("relocation pass " + std::to_string(pass + 1));
         pm.buildStars();
         next.assign(active.size(), 0);
         moved.assign(active.size(), 0);
-        for (int v = 0; v < pm.vertexCount(); ++v) {
-            if (!active[std::size_t(v)]) continue;
-            const int skip = failed[std::size_t(v)] ? 1 : 0;
-            const bool gained =
-                pm.relocateVertex(v, o.relocationStepPx, o.minGain, o.minDoubleAreaPx2, interpolate, skip) > 0;
-            failed[std::size_t(v)] = !gained;
-            if (!gained) continue;
-            ++r.moves;
-            pm.markStar(v, next);
-            moved[std::size_t(v)] = 1;
-        }
+        for (int v = 0; v < pm.vertexCount(); ++v)
+            if (active[std::size_t(v)] &&
+                pm.relocateVertex(v, o.relocationStepPx, o.minGain, o.minDoubleAreaPx2, interpolate) > 0) {
+                ++r.moves;
+                pm.markStar(v, next);
+                moved[std::size_t(v)] = 1;
+            }
         // the flips that a move can have made gaining are on the edges of the triangles it changed
         r.flips += pm.flipSweep(pm.edgesNear(moved), o.minGain, o.minDoubleAreaPx2, o.maxFlipsPerRound);
         active.swap(next);

@@ -133,12 +133,11 @@ public:
     void buildStars();
     /// Moves vertex v a step down the gradient of the squared error of its star (values fixed,
     /// then v's own values re-optimised in closed form), trying step lengths maxStepPx, /2, /4
-    /// (capped at 0.3 of the shortest incident edge), the first `firstHalving` of them (at most 2)
-    /// skipped. Corners stay, vertices on a side of the pixel rectangle slide along it; a step is taken only when every star triangle keeps
+    /// (capped at 0.3 of the shortest incident edge). Corners stay, vertices on a side of the
+    /// pixel rectangle slide along it; a step is taken only when every star triangle keeps
     /// twice-area >= minDoubleArea and the error drops by more than minGain. With `interpolate`,
     /// v's values are the image's bilinear samples at its new position instead. Returns the decrease.
-    double relocateVertex(int v, double maxStepPx, double minGain, double minDoubleArea, bool interpolate,
-                          int firstHalving = 0);
+    double relocateVertex(int v, double maxStepPx, double minGain, double minDoubleArea, bool interpolate);
     /// Sets flags[u] = 1 for v and every vertex of its star (after buildStars).
     void markStar(int v, std::vector<char>& flags) const;
 

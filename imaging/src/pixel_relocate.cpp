@@ -392,8 +392,7 @@ void PixelMesh::momentsFromRaw(int t, const RawMoments& R, core::Point2 origin) 
     mo.ii = R.ii;
 }
 
-double PixelMesh::relocateVertex(int v, double maxStepPx, double minGain, double minDoubleArea, bool interpolate,
-                                 int firstHalving) {
+double PixelMesh::relocateVertex(int v, double maxStepPx, double minGain, double minDoubleArea, bool interpolate) {
     const core::Point2 p = pos_[std::size_t(v)];
     const double W = image_.width - 1, H = image_.height - 1;
     const bool onX = p.x() <= 0 || p.x() >= W, onY = p.y() <= 0 || p.y() >= H;
@@ -410,8 +409,7 @@ double PixelMesh::relocateVertex(int v, double maxStepPx, double minGain, double
             if (u != v) shortest2 = std::min(shortest2, (pos_[u] - p).squaredNorm());
     double step = std::min(maxStepPx, 0.3 * std::sqrt(shortest2));
     if (step * gn <= minGain) return 0;  // even the first-order decrease of the longest step is below the gain floor
-    for (int trial = 0; trial < firstHalving && trial < 2; ++trial) step *= 0.5;
-    for (int trial = std::min(firstHalving, 2); trial < 3; ++trial, step *= 0.5) {
+    for (int trial = 0; trial < 3; ++trial, step *= 0.5) {
         const core::Point2 q(p.x() - step * g.x() / gn, p.y() - step * g.y() / gn);
         const double after = starErrorAt(v, q, minDoubleArea, interpolate, false);
         if (before - after > minGain) {

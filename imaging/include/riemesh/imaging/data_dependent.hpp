@@ -15,8 +15,7 @@
 /// 4. Relocation passes (optional, `relocationPasses` > 0): every vertex in turn takes a step down
 ///    the gradient of its star's squared error (its own values re-optimised in closed form, or
 ///    with the interpolating fit resampled from the image at the new position; a
-///    step of at most `relocationStepPx`, halved twice if it does not gain; a vertex whose last
-///    try gained nothing starts at half the step), corners fixed, side
+///    step of at most `relocationStepPx`, halved twice if it does not gain), corners fixed, side
 ///    vertices sliding along their side, no star triangle below `minDoubleAreaPx2`; then the
 ///    edges of the triangles with a moved corner are swept for gaining flips and the values
 ///    refitted. A vertex is tried again in the next pass only when it or a neighbour moved.
