@@ -52,10 +52,7 @@ public:
     void reserve(std::size_t n) { words_.reserve(n * stride_); }
     Iterator begin() const { return {words_.data(), stride_}; }
     Iterator end() const { return {words_.data() + words_.size(), stride_}; }
-    void push(PixelEntry e) {
-        words_.push_back(e.at[0]);
-        for (std::size_t k = 1; k < stride_; ++k) words_.push_back(e.at[k]);
-    }
+    void push(PixelEntry e) { words_.insert(words_.end(), e.at, e.at + stride_); }
     /// Keeps, in order and in place, the entries e with keep(e) true (keep sees each entry at its
     /// place before the call, in order).
     template <class Keep>
@@ -105,8 +102,9 @@ public:
     std::size_t coveredPixels() const;
     /// Fits the vertex values anew (least squares: conjugate gradients started from the current
     /// values; interpolation: the image at each vertex) and refreshes the cached errors; returns
-    /// the mean squared error over covered pixels and channels.
-    double refit(const FitOptions& fit);
+    /// the mean squared error over covered pixels and channels. `rough` stops the least-squares
+    /// iterations at a relative residual of 1e-5 instead of 1e-7 (for refits between edit batches).
+    double refit(const FitOptions& fit, bool rough = false);
     /// Flips the edge k of triangle t (corner k to k+1) when the quad is convex, both new triangles
     /// have twice-area >= minDoubleArea and the squared error drops by more than minGain.
     /// Returns the error decrease (0 when not flipped).
@@ -169,7 +167,7 @@ private:
     /// computeMoments and the cached error of t (from them).
     void refresh(int t);
     /// Least-squares values by preconditioned conjugate gradients from the current ones.
-    void leastSquares(double regularisation);
+    void leastSquares(double regularisation, bool rough);
     double pixelError(long p, int t) const;
     /// Index of the triangle among `cands` that contains pixel p (the best one numerically).
     int owner(const core::Point2& q, const int* cands, int n) const;
@@ -240,9 +238,10 @@ private:
     std::vector<Moments> mom_;  ///< per triangle, current after every edit
     std::array<int, 3> lastSplit_{-1, -1, -1};
     std::vector<std::uint32_t> starStart_, star_;  ///< CSR: triangles around each vertex (buildStars)
-    PixelSplit split_;                             ///< pixel index to column and row
-    PixelList scratchPix_;                         ///< star pixels during a relocation trial
-    std::vector<int> scratchOwner_;                ///< their triangles
+    std::vector<std::int8_t> starSlot_;  ///< per triangle: its index in the star of a trial's vertex, -1 = not in it
+    PixelSplit split_;                   ///< pixel index to column and row
+    PixelList scratchPix_;               ///< star pixels during a relocation trial
+    std::vector<int> scratchOwner_;      ///< their triangles
     struct Trial {
         int v = -1;                      ///< vertex of the last relocation trial, -1 = none
         core::Point2 q{0, 0};            ///< its position
