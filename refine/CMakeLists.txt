@@ -6,6 +6,7 @@ add_library(riemesh_refine SHARED
   src/triangulation.cpp
   src/mesh_topology.cpp
   src/mesh_edit.cpp
+  src/mesh_renumber.cpp
   src/smoothing.cpp
   src/edge_flips.cpp
   src/remeshing.cpp

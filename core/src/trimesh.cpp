@@ -10,7 +10,6 @@
 #include <cstdint>
 #include <sstream>
 #include <string_view>
-#include <unordered_map>
 
 namespace riemesh::core {
 
@@ -21,8 +20,6 @@ double TriMesh::doubleArea(std::size_t t) const {
 
 namespace {
 
-using internal::directedEdgeKey;
-
 void note(MeshCheck& r, std::vector<std::size_t>& kind, std::size_t t, std::size_t maxListed) {
     if (kind.size() < maxListed) kind.push_back(t);
     if (r.firstBadTriangles.size() < maxListed &&
@@ -31,16 +28,40 @@ void note(MeshCheck& r, std::vector<std::size_t>& kind, std::size_t t, std::size
 }
 
 /// Counts (and lists the smallest `maxListed` of) the undirected edges that more than two
-/// triangles share or that two triangles use in the same direction.
-void countNonManifold(const std::unordered_map<std::uint64_t, int>& directed, MeshCheck& r, std::size_t maxListed) {
+/// triangles share or that two triangles use in the same direction. `valid` flags the triangles
+/// whose half-edges count (indices in range, three distinct corners). The directed half-edges
+/// are bucketed by origin (a counting sort, no hashing) and each bucket sorted by target, so
+/// that each edge's uses in both directions are counted in the two buckets of its ends.
+void countNonManifold(const TriMesh& mesh, const std::vector<char>& valid, MeshCheck& r, std::size_t maxListed) {
+    const std::size_t n = mesh.vertices.size();
+    std::vector<int> start(n + 1, 0);
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+        if (valid[t])
+            for (int v : mesh.triangles[t]) ++start[std::size_t(v) + 1];
+    for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+    std::vector<int> targets(static_cast<std::size_t>(start[n])), fill(start.begin(), start.end() - 1);
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+        if (valid[t])
+            for (int k = 0; k < 3; ++k) {
+                const auto& tri = mesh.triangles[t];
+                targets[std::size_t(fill[std::size_t(tri[std::size_t(k)])]++)] = tri[std::size_t((k + 1) % 3)];
+            }
+    const auto bucket = [&](int a) {
+        return std::pair(targets.begin() + start[std::size_t(a)], targets.begin() + start[std::size_t(a) + 1]);
+    };
+    for (int a = 0; a < int(n); ++a) std::sort(bucket(a).first, bucket(a).second);
     std::vector<std::array<int, 2>> bad;
-    for (const auto& [key, count] : directed) {
-        const int a = int(key >> 32), b = int(key & 0xffffffffu);
-        const auto rev = directed.find(directedEdgeKey(b, a));
-        const int back = rev == directed.end() ? 0 : rev->second;
-        // Count each offending undirected edge once (from its smaller end).
-        if ((count > 1 || back > 1) && (a < b || back == 0)) bad.push_back({std::min(a, b), std::max(a, b)});
-    }
+    for (int a = 0; a < int(n); ++a)
+        for (auto [it, end] = bucket(a); it != end;) {
+            const int b = *it;
+            const auto runEnd = std::upper_bound(it, end, b);
+            const auto [bFirst, bLast] = bucket(b);
+            const auto count = runEnd - it,
+                       back = std::upper_bound(bFirst, bLast, a) - std::lower_bound(bFirst, bLast, a);
+            // Count each offending undirected edge once (from its smaller end).
+            if ((count > 1 || back > 1) && (a < b || back == 0)) bad.push_back({std::min(a, b), std::max(a, b)});
+            it = runEnd;
+        }
     r.nonManifoldEdges = bad.size();
     const std::size_t listed = std::min(maxListed, bad.size());
     std::partial_sort(bad.begin(), bad.begin() + std::ptrdiff_t(listed), bad.end());
@@ -53,10 +74,9 @@ MeshCheck checkMesh(const TriMesh& mesh, std::size_t maxListed) {
     MeshCheck r;
     const int n = int(mesh.vertices.size());
     std::vector<char> used(mesh.vertices.size(), 0);
-    // Directed half-edges: a manifold, consistently oriented mesh uses each at most once,
-    // and each undirected edge at most twice.
-    std::unordered_map<std::uint64_t, int> directed;
-    directed.reserve(mesh.triangles.size() * 3);
+    // Directed half-edges of the valid triangles: a manifold, consistently oriented mesh uses
+    // each at most once, and each undirected edge at most twice.
+    std::vector<char> valid(mesh.triangles.size(), 0);
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         const auto& tri = mesh.triangles[t];
         for (int v : tri)
@@ -79,9 +99,9 @@ MeshCheck checkMesh(const TriMesh& mesh, std::size_t maxListed) {
             ++r.degenerate;
             note(r, r.degenerateList, t, maxListed);
         }
-        for (int k = 0; k < 3; ++k) ++directed[directedEdgeKey(tri[k], tri[(k + 1) % 3])];
+        valid[t] = 1;
     }
-    countNonManifold(directed, r, maxListed);
+    countNonManifold(mesh, valid, r, maxListed);
     for (std::size_t v = 0; v < used.size(); ++v)
         if (!used[v] && r.unreferenced++ < maxListed) r.unreferencedList.push_back(v);
     if (mesh.attributeCount < 0 ||

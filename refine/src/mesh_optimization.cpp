@@ -43,14 +43,30 @@ void checkOptions(const MeshOptimizationOptions& o) {
     if (!(o.qualityTargetLength >= 0)) throw core::InputError("quality target length must be >= 0");
 }
 
+/// The slots of the input vertices in a HalfEdgeMesh that renumberSpatially() reorders before
+/// each step (the sweeps then walk the mesh through space, not in the order the refinement or
+/// the previous step created the vertices). Between remeshing rounds it does not pay: the
+/// allocation of the new arrays costs more than the rounds gain.
+struct SpatialOrder {
+    HalfEdgeMesh& he;
+    std::vector<int> inputSlot;  ///< per input vertex: its current slot, -1 once removed
+
+    explicit SpatialOrder(HalfEdgeMesh& m) : he(m), inputSlot(std::size_t(m.vertexSlots())) {
+        for (std::size_t v = 0; v < inputSlot.size(); ++v) inputSlot[v] = int(v);
+    }
+    void renumber() { inputSlot = composeVertexMaps(inputSlot, he.renumberSpatially()); }
+};
+
 /// Runs the requested steps on `he` in order, recording each.
-void runSteps(HalfEdgeMesh& he, const core::MetricField* metric, const MeshOptimizationOptions& o,
+void runSteps(SpatialOrder& order, const core::MetricField* metric, const MeshOptimizationOptions& o,
               MeshOptimizationResult& r) {
+    HalfEdgeMesh& he = order.he;
     using Clock = std::chrono::steady_clock;
     auto timed = [&](OptimizationStep step, auto&& run) {
         if (o.progress) o.progress(step);
         const auto t0 = Clock::now();
         const std::clock_t c0 = std::clock();
+        order.renumber();
         run();
         r.steps.push_back({step, std::chrono::duration<double>(Clock::now() - t0).count(),
                            double(std::clock() - c0) / CLOCKS_PER_SEC});
@@ -117,10 +133,11 @@ MeshOptimizationResult optimizeMesh(core::TriMesh& mesh, const core::MetricField
     HalfEdgeMesh he(mesh, options.topology);  // validates the mesh
     r.before = core::measureQuality(mesh, metric, qo);
     r.checkBefore = core::checkMesh(mesh);
-    runSteps(he, metric, options, r);
-    const std::size_t inputVertices = mesh.vertices.size();
-    core::TriMesh out = he.toTriMesh(r.vertexMap);
-    r.vertexMap.resize(inputVertices);
+    SpatialOrder order(he);
+    runSteps(order, metric, options, r);
+    std::vector<int> slotMap;
+    core::TriMesh out = he.toTriMesh(slotMap);
+    r.vertexMap = composeVertexMaps(order.inputSlot, slotMap);
     r.after = core::measureQuality(out, metric, qo);
     r.checkAfter = core::checkMesh(out);
     if (!r.checkAfter.ok()) throw std::runtime_error("the optimised mesh is invalid: " + r.checkAfter.summary());

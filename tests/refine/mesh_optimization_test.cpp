@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <set>
 #include <string>
 
@@ -100,8 +102,10 @@ TEST(MeshOptimization, StepsRunInOrder) {
     EXPECT_EQ(r.smoothing->iterations, 3);
     EXPECT_GE(r.after.shareEdgesNearTarget, 0.9);  // quality measured at the remeshing length
 
-    // Two steps only: the others leave no figures; no vertex is removed, the map is the identity.
+    // Two steps only: the others leave no figures; no vertex is removed or moved, the map is a
+    // permutation (the steps renumber the mesh in space) that carries every vertex to its position.
     core::TriMesh again = testmesh::latticeSquare(12);
+    const core::TriMesh input = again;
     MeshOptimizationOptions two;
     two.flips = true;
     two.angles = AngleRange{20, 130};
@@ -110,7 +114,15 @@ TEST(MeshOptimization, StepsRunInOrder) {
     EXPECT_EQ(s.steps[0].step, OptimizationStep::Flips);
     EXPECT_EQ(s.steps[1].step, OptimizationStep::Angles);
     EXPECT_FALSE(s.remesh || s.smoothing);
-    for (std::size_t v = 0; v < s.vertexMap.size(); ++v) EXPECT_EQ(s.vertexMap[v], int(v));
+    ASSERT_EQ(s.vertexMap.size(), input.vertices.size());
+    ASSERT_EQ(again.vertices.size(), input.vertices.size());
+    std::vector<int> hits(input.vertices.size(), 0);
+    for (std::size_t v = 0; v < s.vertexMap.size(); ++v) {
+        ASSERT_GE(s.vertexMap[v], 0);
+        ++hits[std::size_t(s.vertexMap[v])];
+        EXPECT_EQ(again.vertices[std::size_t(s.vertexMap[v])], input.vertices[v]);
+    }
+    EXPECT_EQ(std::count(hits.begin(), hits.end(), 1), std::ptrdiff_t(hits.size()));
 }
 
 TEST(MeshOptimization, BadOptionsLeaveTheMeshUnchanged) {

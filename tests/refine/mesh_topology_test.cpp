@@ -6,7 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <random>
+#include <set>
+#include <tuple>
 
 using namespace riemesh;
 using namespace riemesh::refine;
@@ -44,6 +49,21 @@ bool collapseKeepsOrientation(const HalfEdgeMesh& m, int v, int w) {
         if (b != w && c != w && core::orient2d(m.position(w), m.position(b), m.position(c)) <= 0) ok = false;
     });
     return ok;
+}
+
+/// Collapses up to `most` edges (each non-corner vertex onto its first neighbour that allows it
+/// without inverting a triangle); returns how many.
+int collapseSome(HalfEdgeMesh& m, int most) {
+    int collapses = 0;
+    for (int v = 0; v < m.vertexSlots() && collapses < most; ++v) {
+        if (!m.vertexAlive(v) || m.kind(v) == VertexKind::Corner) continue;
+        for (int w : m.neighbourVertices(v))
+            if (m.collapseAllowed(v, w) && collapseKeepsOrientation(m, v, w) && m.collapse(v, w, m.position(w))) {
+                ++collapses;
+                break;
+            }
+    }
+    return collapses;
 }
 
 int countKind(const HalfEdgeMesh& m, VertexKind k) {
@@ -110,14 +130,7 @@ TEST(MeshTopology, FlipSplitCollapseKeepTheStructureConsistent) {
     }
     expectConsistent(m);
     EXPECT_EQ(m.liveTriangles(), expected);
-    for (int v = 0; v < m.vertexSlots() && collapses < 10; ++v) {
-        if (!m.vertexAlive(v) || m.kind(v) == VertexKind::Corner) continue;
-        for (int w : m.neighbourVertices(v))
-            if (m.collapseAllowed(v, w) && collapseKeepsOrientation(m, v, w) && m.collapse(v, w, m.position(w))) {
-                ++collapses;
-                break;
-            }
-    }
+    collapses = collapseSome(m, 10);
     EXPECT_GT(collapses, 0);
     expectConsistent(m);
     // Boundary still made of the hole and the outer square: corners are all there.
@@ -182,4 +195,130 @@ TEST(MeshTopology, MetricCacheFollowsMovesAndForget) {
     m.forgetMetric();
     EXPECT_DOUBLE_EQ(m.vertexMetric(4, metric).m11, 9);
     EXPECT_NEAR(m.edgeLength(h, metric, 4), 3 * std::hypot(0.7, 0.4), 1e-12);
+}
+
+namespace {
+
+using PointKey = std::pair<double, double>;
+PointKey keyOf(const Point2& p) { return {p.x(), p.y()}; }
+
+/// Everything renumberSpatially() must keep, by position (independent of the numbering): each
+/// triangle as its corners from the smallest, in its own (counter-clockwise) order; each
+/// constrained edge with marker, listing, curve and the curve parameter at each end; each
+/// vertex's kind, marker, attributes and curve neighbours' offsets.
+struct MeshByPosition {
+    std::set<std::array<PointKey, 3>> triangles;
+    std::set<std::tuple<PointKey, PointKey, int, bool, int, double, double>> constraints;
+    std::map<PointKey, std::tuple<VertexKind, int, std::vector<double>, double, double>> vertices;
+};
+
+MeshByPosition byPosition(const HalfEdgeMesh& m) {
+    MeshByPosition r;
+    for (int t = 0; t < m.triangleSlots(); ++t) {
+        if (!m.triangleAlive(t)) continue;
+        std::array<PointKey, 3> c;
+        for (int k = 0; k < 3; ++k) c[std::size_t(k)] = keyOf(m.position(m.triangle(t)[std::size_t(k)]));
+        std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
+        r.triangles.insert(c);
+    }
+    const core::TriMesh out = m.toTriMesh();
+    for (int v = 0; v < m.vertexSlots(); ++v) {
+        if (!m.vertexAlive(v)) continue;
+        for (int w : m.neighbourVertices(v))
+            if (const ConstraintInfo* c = m.constraint(v, w); c && keyOf(m.position(v)) < keyOf(m.position(w)))
+                r.constraints.insert({keyOf(m.position(v)), keyOf(m.position(w)), c->marker, c->listed, c->curve,
+                                      v < w ? c->sLow : c->sHigh, v < w ? c->sHigh : c->sLow});
+        const HalfEdgeMesh::CurveNeighbours n = m.curveNeighbours(v);
+        r.vertices[keyOf(m.position(v))] = {m.kind(v), 0, {}, n.dsFirst + n.dsSecond, n.s};
+    }
+    for (std::size_t v = 0; v < out.vertices.size(); ++v) {
+        auto& [kind, marker, attributes, ds, s] = r.vertices.at(keyOf(out.vertices[v]));
+        marker = out.vertexMarkers.empty() ? 0 : out.vertexMarkers[v];
+        for (int k = 0; k < out.attributeCount; ++k)
+            attributes.push_back(out.attributes[v * std::size_t(out.attributeCount) + std::size_t(k)]);
+    }
+    return r;
+}
+
+bool sameMesh(const MeshByPosition& a, const MeshByPosition& b) {
+    return a.triangles == b.triangles && a.constraints == b.constraints && a.vertices == b.vertices;
+}
+
+}  // namespace
+
+// Renumbering after edits (deleted slots, added vertices, a slid curve vertex) keeps every
+// triangle, orientation, constraint, curve parameter, kind, marker and attribute; the returned
+// map carries every position; a second renumbering changes nothing.
+TEST(MeshTopology, RenumberSpatiallyKeepsTheMesh) {
+    core::TriMesh start = testmesh::squareWithHole(8, 0.25, 0.75);
+    start.attributeCount = 1;
+    start.vertexMarkers.assign(start.vertices.size(), 0);
+    for (std::size_t v = 0; v < start.vertices.size(); ++v) {
+        start.attributes.push_back(start.vertices[v].x() + 3 * start.vertices[v].y());
+        start.vertexMarkers[v] = int(v % 3);
+    }
+    start.edges = {{start.triangles[5][0], start.triangles[5][1], 7}};  // one listed edge with a marker
+    HalfEdgeMesh m(start);
+    for (int h = 0, splits = 0; h < 3 * m.triangleSlots() && splits < 25; h += 5)
+        if (m.triangleAlive(h / 3)) m.split(h, 0.5 * (m.position(m.origin(h)) + m.position(m.target(h)))), ++splits;
+    ASSERT_GT(collapseSome(m, 8), 0);
+    for (int v = 0; v < m.vertexSlots(); ++v)
+        if (m.vertexAlive(v) && m.kind(v) == VertexKind::Curve && m.curveNeighbours(v).second >= 0) {
+            m.slideOnCurve(v, 0.3 * m.curveNeighbours(v).dsFirst);
+            break;
+        }
+    const MeshByPosition before = byPosition(m);
+    std::vector<Point2> positions(std::size_t(m.vertexSlots()));
+    for (int v = 0; v < m.vertexSlots(); ++v) positions[std::size_t(v)] = m.position(v);
+    const std::size_t live = m.liveTriangles();
+    const std::vector<int> map = m.renumberSpatially();
+    ASSERT_EQ(map.size(), positions.size());
+    for (std::size_t v = 0; v < map.size(); ++v)
+        if (map[v] >= 0) EXPECT_EQ(m.position(map[v]), positions[v]);
+    EXPECT_EQ(std::size_t(m.triangleSlots()), live);  // deleted slots dropped
+    expectConsistent(m);
+    EXPECT_TRUE(sameMesh(byPosition(m), before));
+    std::vector<std::array<int, 3>> triangles;
+    for (int t = 0; t < m.triangleSlots(); ++t) triangles.push_back(m.triangle(t));
+    const std::vector<int> again = m.renumberSpatially();
+    for (std::size_t v = 0; v < again.size(); ++v) EXPECT_EQ(again[v], int(v));
+    for (int t = 0; t < m.triangleSlots(); ++t) EXPECT_EQ(m.triangle(t), triangles[std::size_t(t)]);
+}
+
+// After renumbering a shuffled lattice, consecutive vertex slots are near in space (a Hilbert
+// curve steps between neighbouring cells), and the edge lengths cached before are kept (a
+// metric changed in place without forgetMetric() still gives the old lengths).
+TEST(MeshTopology, RenumberSpatiallyOrdersByPositionAndKeepsCaches) {
+    core::TriMesh mesh = testmesh::latticeSquare(24);
+    std::vector<int> perm(mesh.vertices.size());
+    for (std::size_t v = 0; v < perm.size(); ++v) perm[v] = int(v);
+    std::shuffle(perm.begin(), perm.end(), std::mt19937(7));
+    std::vector<Point2> shuffled(mesh.vertices.size());
+    for (std::size_t v = 0; v < perm.size(); ++v) shuffled[std::size_t(perm[v])] = mesh.vertices[v];
+    mesh.vertices = shuffled;
+    for (auto& t : mesh.triangles)
+        for (int& v : t) v = perm[std::size_t(v)];
+    HalfEdgeMesh m(mesh);
+    const auto walk = [&] {
+        double sum = 0;
+        for (int v = 0; v + 1 < m.vertexSlots(); ++v) sum += (m.position(v + 1) - m.position(v)).norm();
+        return sum;
+    };
+    core::GridGeometry g;
+    g.width = g.height = 3;
+    g.spacing = 0.5;
+    core::Grid2<core::Tensor2> grid(g);
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) grid(r, c) = core::Tensor2(4 + r, c, 4 + c);
+    core::MetricField metric(std::move(grid));
+    std::map<std::pair<PointKey, PointKey>, double> lengths;
+    for (int h = 0; h < 3 * m.triangleSlots(); ++h)
+        lengths[{keyOf(m.position(m.origin(h))), keyOf(m.position(m.target(h)))}] = m.edgeLength(h, metric, 3);
+    EXPECT_GT(walk(), 0.3 * m.vertexSlots());  // shuffled: about a third of the square per step
+    m.renumberSpatially();
+    EXPECT_LT(walk(), 2.0 * m.vertexSlots() / 24);  // within two lattice spacings per step on average
+    for (std::size_t k = 0; k < metric.tensors().size(); ++k) metric.tensors()[k] = core::Tensor2(9, 0, 9);
+    for (int h = 0; h < 3 * m.triangleSlots(); ++h)
+        EXPECT_EQ(m.edgeLength(h, metric, 3),
+                  lengths.at({keyOf(m.position(m.origin(h))), keyOf(m.position(m.target(h)))}));
 }

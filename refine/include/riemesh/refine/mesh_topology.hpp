@@ -5,9 +5,9 @@
 /// Half-edge h = 3 t + k of triangle t runs from corner k to corner k+1 (counter-clockwise);
 /// twin(h) is the opposite half-edge of the neighbouring triangle, -1 on the boundary.
 /// Deleted triangles keep their slots (reused by later splits) until toTriMesh() compacts
-/// them. Vertex slots are stable: input vertex v is slot v for the mesh's whole life, a deleted
-/// vertex's slot is never reused and new vertices take new slots, so toTriMesh(vertexMap)
-/// gives the map from input (and added) vertices to the compacted output.
+/// them. Vertex slots are stable: input vertex v is slot v until renumberSpatially() (which
+/// returns the old-to-new map), a deleted vertex's slot is never reused and new vertices take
+/// new slots, so toTriMesh(vertexMap) gives the map from the slots to the compacted output.
 ///
 /// Constraints (boundary conformity):
 /// - a *constrained* edge is a boundary edge (one triangle) or an edge listed in
@@ -198,6 +198,16 @@ public:
     Point2 collapsePoint(int a, int b, const Point2& p) const;
     /// The vertices joined to v by an edge, counter-clockwise.
     std::vector<int> neighbourVertices(int v) const;
+
+    // --- memory order ---
+    /// Renumbers the live vertices in the order of a Hilbert curve through their positions and
+    /// the live triangles by their first vertex in that order, dropping deleted slots, so that
+    /// sweeps in slot order walk the mesh through space (neighbours share cache lines). The mesh
+    /// stays the same: the same triangles (corner order kept), twins, constraints with their curve
+    /// parameters, kinds, markers, attributes and cached metric values, only renumbered. Returns
+    /// the new slot of every old vertex slot (-1 for a dropped one). Deterministic. This ends the
+    /// slot stability described above: callers that carry vertex slots compose with the result.
+    std::vector<int> renumberSpatially();
 
 private:
     /// Cheap validity test (indices, orientation, sizes); false: let core::validateMesh explain.
