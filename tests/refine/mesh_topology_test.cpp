@@ -273,8 +273,11 @@ TEST(MeshTopology, RenumberSpatiallyKeepsTheMesh) {
     const std::size_t live = m.liveTriangles();
     const std::vector<int> map = m.renumberSpatially();
     ASSERT_EQ(map.size(), positions.size());
-    for (std::size_t v = 0; v < map.size(); ++v)
-        if (map[v] >= 0) EXPECT_EQ(m.position(map[v]), positions[v]);
+    for (std::size_t v = 0; v < map.size(); ++v) {
+        if (map[v] >= 0) {
+            EXPECT_EQ(m.position(map[v]), positions[v]);
+        }
+    }
     EXPECT_EQ(std::size_t(m.triangleSlots()), live);  // deleted slots dropped
     expectConsistent(m);
     EXPECT_TRUE(sameMesh(byPosition(m), before));
