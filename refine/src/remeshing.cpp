@@ -91,13 +91,26 @@ bool starStaysValid(const HalfEdgeMesh& m, const core::MetricField* metric, int 
     return true;
 }
 
-/// Tries to collapse a into b; returns true when done.
+/// Tries to collapse a into b; returns true when done. Between two curve vertices the kept vertex
+/// slides to the middle of the curve piece ab (the merged vertex neither drags its interior
+/// neighbours' edges across the whole piece nor leaves a short curve edge behind); elsewhere it
+/// goes where HalfEdgeMesh::collapsePoint puts it.
 bool tryCollapse(HalfEdgeMesh& m, const core::MetricField* metric, int a, int b, double high, int samples) {
     if (!m.collapseAllowed(a, b)) return false;
-    const Point2 q = m.collapsePoint(a, b, 0.5 * (m.position(a) + m.position(b)));
+    Point2 q = m.collapsePoint(a, b, 0.5 * (m.position(a) + m.position(b)));
+    double slide = 0;
+    if (m.kind(a) == VertexKind::Curve && m.kind(b) == VertexKind::Curve) {
+        const HalfEdgeMesh::CurveNeighbours n = m.curveNeighbours(b);
+        if (n.first == a || n.second == a) {
+            slide = 0.5 * (n.first == a ? n.dsFirst : n.dsSecond);
+            q = m.curves()[std::size_t(n.curve)].at(n.s + slide);
+        }
+    }
     if (!starStaysValid(m, metric, a, b, q, high, samples)) return false;
     if (q != m.position(b) && !starStaysValid(m, metric, b, a, q, high, samples)) return false;
-    return m.collapse(a, b, q);
+    if (!m.collapse(a, b, q)) return false;
+    if (slide != 0) m.slideOnCurve(b, slide);
+    return true;
 }
 
 }  // namespace
@@ -172,6 +185,114 @@ std::size_t collapseShortEdges(HalfEdgeMesh& m, const core::MetricField* metric,
     return collapses;
 }
 
+namespace {
+
+/// `sweeps` metric ODT sweeps (none when 0), from the vertices `start` lists when given, else over
+/// the whole mesh; returns the flips they made.
+std::size_t relax(HalfEdgeMesh& m, const core::MetricField* metric, int sweeps, const std::vector<int>* start) {
+    if (sweeps <= 0) return 0;
+    SmoothingOptions s;
+    s.maxIterations = sweeps;
+    s.relativeTolerance = 0;
+    Smoother sm(m, metric, s);
+    if (start) sm.init(*start);
+    return sm.run().flips;
+}
+
+/// Worst metric quality (4 sqrt 3 |T|_M / sum |e|^2_M, a triangle's metric the mean of its
+/// corners' tensors) of v's star with v at q; 0 when a triangle would not be positive.
+double starQuality(const HalfEdgeMesh& m, const core::MetricField* metric, int v, const Point2& q) {
+    const core::Tensor2 mq = detail::metricAt(metric, q);
+    double worst = 1;
+    m.forEachOutgoing(v, [&](int h) {
+        const int b = m.target(h), c = m.target(HalfEdgeMesh::next(h));
+        const Point2 &pb = m.position(b), &pc = m.position(c);
+        if (!positiveTriangle(q, pb, pc)) {
+            worst = 0;
+            return;
+        }
+        const core::Tensor2 t =
+            detail::meanTensor(mq, detail::vertexTensor(m, metric, b), detail::vertexTensor(m, metric, c));
+        const double sum = t.quad(pb - q) + t.quad(pc - pb) + t.quad(q - pc);
+        const double area = 0.5 * core::orient2d(q, pb, pc) * std::sqrt(std::max(t.det(), 0.0));
+        worst = std::min(worst, sum > 0 ? 4 * std::sqrt(3.0) * area / sum : 0.0);
+    });
+    return worst;
+}
+
+/// How many of v's edges, with v at q, have a metric length outside [lo, hi].
+int edgesOutside(const HalfEdgeMesh& m, const core::MetricField* metric, int v, const Point2& q, double lo, double hi,
+                 int samples) {
+    int n = 0;
+    for (int x : m.neighbourVertices(v)) {
+        const double len = metricLength(metric, q, m.position(x), samples);
+        n += len < lo || len > hi;
+    }
+    return n;
+}
+
+/// Moves end v of edge uv, whose metric length `len` is outside the band [lo, hi], towards the
+/// place where the edge would be `target` long: an interior v along the edge, a curve v along its
+/// curve when u is its curve neighbour (corners and other curve vertices stay). Halves the move
+/// until fewer of v's edges are outside the band and its star's worst quality stays at least
+/// min(before, floor); returns true when v moved.
+bool relocate(HalfEdgeMesh& m, const core::MetricField* metric, int v, int u, double len, double target, double lo,
+              double hi, double floor, int samples) {
+    const Point2 p = m.position(v), pu = m.position(u);
+    double slide = 0;
+    HalfEdgeMesh::CurveNeighbours n;
+    if (m.kind(v) == VertexKind::Corner) return false;
+    if (m.kind(v) == VertexKind::Curve) {
+        n = m.curveNeighbours(v);
+        if (n.first != u && n.second != u) return false;
+        const double toU = n.first == u ? n.dsFirst : n.dsSecond, toOther = n.first == u ? n.dsSecond : n.dsFirst;
+        slide = toU * (1 - target / len);  // away from u when short, towards it when long
+        if (slide * toOther > 0) slide = std::copysign(std::min(std::abs(slide), 0.5 * std::abs(toOther)), slide);
+    }
+    const double before = starQuality(m, metric, v, p), need = std::min(before, floor);
+    const int outside = edgesOutside(m, metric, v, p, lo, hi, samples);
+    for (double lambda = 1; lambda > 0.1; lambda *= 0.5) {
+        const Point2 q = m.kind(v) == VertexKind::Curve ? m.curves()[std::size_t(n.curve)].at(n.s + lambda * slide)
+                                                        : Point2(p + lambda * (target / len - 1) * (p - pu));
+        if (edgesOutside(m, metric, v, q, lo, hi, samples) >= outside || starQuality(m, metric, v, q) < need) continue;
+        if (m.kind(v) == VertexKind::Curve)
+            m.slideOnCurve(v, lambda * slide);
+        else
+            m.setPosition(v, q);
+        return true;
+    }
+    return false;
+}
+
+/// The pass after the last round. The rounds' ratios (4/5, 4/3) keep a margin inside the band
+/// [L / sqrt 2, L sqrt 2] the unit-edge share counts; the edges still outside it are mostly short
+/// ones whose collapse would make an edge longer than 4/3 L. Collapses them as long as no edge
+/// leaves the band, splits the long ones, flips and relaxes around what changed, then moves an end
+/// of each edge still outside (relocate).
+void bandPass(HalfEdgeMesh& m, const core::MetricField* metric, const RemeshOptions& o, RemeshRound& r) {
+    const double lo = o.targetLength / std::sqrt(2.0), hi = o.targetLength * std::sqrt(2.0);
+    std::vector<int> around;
+    r.collapses += collapseShortEdges(m, metric, lo, hi, o.edgeSamples, &around);
+    r.splits += splitLongEdges(m, metric, hi, o.edgeSamples, &around);
+    if (!around.empty()) {
+        std::vector<int> changed = around;
+        r.flips += flipEdgesNear(m, metric, FlipOptions{}, around, &changed).flips;
+        r.flips += relax(m, metric, o.smoothingIterations, &changed);
+    }
+    const auto outside = [&](bool longer) { return edgesBy(m, metric, o.edgeSamples, longer, longer ? hi : lo); };
+    for (const bool longer : {false, true})
+        for (const EdgeLen& e : outside(longer)) {
+            const int h = edgeOf(m, e.a, e.b);
+            if (h < 0) continue;
+            const double len = edgeLength(m, metric, h, o.edgeSamples);
+            if (len >= lo && len <= hi) continue;
+            if (!relocate(m, metric, e.b, e.a, len, o.targetLength, lo, hi, o.relocateQuality, o.edgeSamples))
+                relocate(m, metric, e.a, e.b, len, o.targetLength, lo, hi, o.relocateQuality, o.edgeSamples);
+        }
+}
+
+}  // namespace
+
 // ---------------------------------------------------------------- Remesher
 
 Remesher::Remesher(HalfEdgeMesh& mesh, const core::MetricField* metric, const RemeshOptions& options)
@@ -215,14 +336,10 @@ bool Remesher::step() {
         r.flips += flip(f);
     }
     r.flips += flip(FlipOptions{});
-    if (o.smoothingIterations > 0) {
-        SmoothingOptions s;
-        s.maxIterations = o.smoothingIterations;
-        s.relativeTolerance = 0;
-        Smoother sm(mesh_, metric_, s);
-        if (local) sm.init(changed);
-        r.flips += sm.run().flips;
-    }
+    r.flips += relax(mesh_, metric_, o.smoothingIterations, local ? &changed : nullptr);
+    const bool converged = r.splits == 0 && r.collapses == 0;
+    ++result_.iterations;
+    if (o.bandPass && (converged || result_.iterations >= o.maxIterations)) bandPass(mesh_, metric_, o, r);
     const std::vector<double> lengths = metricEdgeLengths(mesh_, metric_, o.edgeSamples);
     const double lo = o.targetLength / std::sqrt(2.0), hi = o.targetLength * std::sqrt(2.0);
     const auto near = std::count_if(lengths.begin(), lengths.end(), [&](double l) { return l >= lo && l <= hi; });
@@ -230,8 +347,7 @@ bool Remesher::step() {
     r.triangles = mesh_.liveTriangles();
     r.energy = smoothingEnergy(mesh_, metric_, SmoothingMethod::Odt);
     result_.rounds.push_back(r);
-    ++result_.iterations;
-    if (r.splits == 0 && r.collapses == 0) {
+    if (converged) {
         result_.stop = OptimizeStop::Converged;
         done_ = true;
     } else if (result_.iterations >= o.maxIterations) {

@@ -117,3 +117,53 @@ TEST(Remeshing, RejectsBadOptions) {
     o.splitRatio = 0.5;
     EXPECT_THROW(remesh(mesh, nullptr, o), core::InputError);
 }
+
+// Lattice edges of 0.68 L: every boundary edge is short, and collapsing a boundary vertex into its
+// neighbour's place would make a 1.36 L edge, over the rounds' 4/3 L limit. A collapse along a
+// curve puts the kept vertex in the middle of the piece (1.02 L edges), so no boundary edge stays
+// outside [L / sqrt 2, L sqrt 2], with or without the band pass.
+TEST(Remeshing, ShortCurveEdgesCollapseToTheMiddleOfTheirPiece) {
+    const core::TriMesh start = testmesh::latticeSquare(10);
+    const double L = 0.1 / 0.68, lo = L / std::sqrt(2.0), hi = L * std::sqrt(2.0);
+    RemeshOptions o;
+    o.targetLength = L;
+    o.bandPass = false;
+    core::TriMesh mesh = start;
+    remesh(mesh, nullptr, o);
+    ASSERT_TRUE(core::checkMesh(mesh).ok());
+    testmesh::expectConforming(start, mesh, {{0, 0}, {1, 0}, {1, 1}, {0, 1}});
+    const auto boundary = testmesh::boundaryEdges(mesh);
+    EXPECT_LT(boundary.size(), 40u) << "the short boundary edges were not collapsed";
+    for (const auto& [a, b] : boundary) {
+        const double len = (mesh.vertices[std::size_t(b)] - mesh.vertices[std::size_t(a)]).norm();
+        EXPECT_GE(len, lo);
+        EXPECT_LE(len, hi);
+    }
+}
+
+// The band pass after the last round only collapses, splits and moves where fewer edges end up
+// outside the band: on an anisotropic metric the share of edges in the band rises, the worst
+// quality stays above its floor.
+TEST(Remeshing, BandPassRaisesTheShareOfUnitEdges) {
+    const core::MetricField metric = testmesh::constantMetric(core::Tensor2::fromSizes(0.1, 0.01, M_PI / 6));
+    const core::TriMesh start = testmesh::latticeSquare(10);
+    core::QualityOptions qo;
+    qo.targetLength = 1;
+    RemeshOptions o;
+    o.maxIterations = 12;
+    double share[2] = {0, 0}, worst[2] = {0, 0};
+    for (const bool band : {false, true}) {
+        core::TriMesh mesh = start;
+        o.bandPass = band;
+        remesh(mesh, &metric, o);
+        ASSERT_TRUE(core::checkMesh(mesh).ok());
+        testmesh::expectConforming(start, mesh, {{0, 0}, {1, 0}, {1, 1}, {0, 1}});
+        const core::QualityReport q = core::measureQuality(mesh, &metric, qo);
+        share[band] = q.shareEdgesNearTarget;
+        worst[band] = q.q.min;
+    }
+    std::printf("band pass: edges near target %.4f -> %.4f, min q %.3f -> %.3f\n", share[0], share[1], worst[0],
+                worst[1]);
+    EXPECT_GT(share[1], share[0]);
+    EXPECT_GE(worst[1], std::min(worst[0], o.relocateQuality));
+}

@@ -34,6 +34,14 @@ struct RemeshOptions {
     /// After the first round, flip and relax only around the vertices the round's splits and
     /// collapses changed (local work); false = over the whole mesh every round.
     bool localRounds = true;
+    /// After the last round, collapse the edges still shorter than L / sqrt 2 unless that makes
+    /// an edge longer than L sqrt 2, split those still longer than L sqrt 2, flip and relax around
+    /// them, then move an end of each edge still outside [L / sqrt 2, L sqrt 2] (the band
+    /// RemeshRound::shareNearTarget counts) towards length L.
+    bool bandPass = true;
+    /// A move of that pass may not take its star's worst metric quality below min(this, the worst
+    /// before the move); unitless, in [0, 1].
+    double relocateQuality = 0.6;
     int edgeSamples = 2;       ///< pieces per edge for integrated metric lengths (>= 1)
     TopologyOptions topology;  ///< corner detection
 };
