@@ -33,9 +33,36 @@ double pairMinQuality(const HalfEdgeMesh& m, int p0, int p1, int p2, int q0, int
     return std::min(quality(p0, p1, p2), quality(q0, q1, q2));
 }
 
-bool valenceFlipWanted(const HalfEdgeMesh& m, int h, const core::MetricField* metric, const FlipOptions& o) {
+/// Vertex valences of a mesh under flips, counted once per vertex (HalfEdgeMesh::valence) and
+/// then kept up to date by flipped(): a sweep asks for the four of every quad it visits. The
+/// table is only allocated at the first question (not for the metric Delaunay criterion).
+class Valences {
+public:
+    explicit Valences(const HalfEdgeMesh& m) : m_(m) {}
+    int operator()(int v) {
+        if (v_.empty()) v_.assign(std::size_t(m_.vertexSlots()), -1);
+        int& n = v_[std::size_t(v)];
+        if (n < 0) n = m_.valence(v);
+        return n;
+    }
+    /// Edge ab was flipped to cd.
+    void flipped(const Quad& q) {
+        if (v_.empty()) return;
+        for (int v : {q.a, q.b})
+            if (v_[std::size_t(v)] >= 0) --v_[std::size_t(v)];
+        for (int v : {q.c, q.d})
+            if (v_[std::size_t(v)] >= 0) ++v_[std::size_t(v)];
+    }
+
+private:
+    const HalfEdgeMesh& m_;
+    std::vector<int> v_;
+};
+
+bool valenceFlipWanted(const HalfEdgeMesh& m, int h, const core::MetricField* metric, const FlipOptions& o,
+                       Valences& valence) {
     const Quad q = quadOf(m, h);
-    const int va = m.valence(q.a), vb = m.valence(q.b), vc = m.valence(q.c), vd = m.valence(q.d);
+    const int va = valence(q.a), vb = valence(q.b), vc = valence(q.c), vd = valence(q.d);
     const int ia = idealValence(m, q.a), ib = idealValence(m, q.b), ic = idealValence(m, q.c),
               id = idealValence(m, q.d);
     auto sq = [](int x) { return x * x; };
@@ -82,15 +109,18 @@ FlipResult flipSweeps(HalfEdgeMesh& m, const core::MetricField* metric, const Fl
     // previous sweep changed (the criteria depend on the quad's four vertices alone).
     std::vector<int> touched = around ? *around : std::vector<int>{};
     detail::EdgesNear near;
+    Valences valences(m);
     for (int sweep = 0; sweep < o.maxSweeps; ++sweep) {
         std::size_t flips = 0;
         std::vector<int> changed;
         const auto visit = [&](int h) {
-            const bool wanted = o.criterion == FlipCriterion::MetricDelaunay ? violatesMetricDelaunay(m, h, metric)
-                                                                             : valenceFlipWanted(m, h, metric, o);
+            const bool wanted = o.criterion == FlipCriterion::MetricDelaunay
+                                    ? violatesMetricDelaunay(m, h, metric)
+                                    : valenceFlipWanted(m, h, metric, o, valences);
             if (!wanted || !m.canFlip(h)) return;
             const Quad q = quadOf(m, h);
             if (!m.flip(h)) return;
+            valences.flipped(q);
             ++flips;
             changed.insert(changed.end(), {q.a, q.b, q.c, q.d});
         };
