@@ -92,10 +92,10 @@ bool starStaysValid(const HalfEdgeMesh& m, const core::MetricField* metric, int 
 }
 
 /// Tries to collapse a into b; returns true when done. Between two curve vertices the kept vertex
-/// slides to the middle of the curve piece ab (the merged vertex neither drags its interior
-/// neighbours' edges across the whole piece nor leaves a short curve edge behind); elsewhere it
-/// goes where HalfEdgeMesh::collapsePoint puts it.
-bool tryCollapse(HalfEdgeMesh& m, const core::MetricField* metric, int a, int b, double high, int samples) {
+/// slides to the middle of the curve piece ab (it does not leave its interior neighbours' edges
+/// stretched across the whole piece); elsewhere it goes where HalfEdgeMesh::collapsePoint puts it.
+bool tryCollapse(HalfEdgeMesh& m, const core::MetricField* metric, int a, int b, double high, int samples,
+                 bool guardKeptPlace) {
     if (!m.collapseAllowed(a, b)) return false;
     Point2 q = m.collapsePoint(a, b, 0.5 * (m.position(a) + m.position(b)));
     double slide = 0;
@@ -106,6 +106,10 @@ bool tryCollapse(HalfEdgeMesh& m, const core::MetricField* metric, int a, int b,
             q = m.curves()[std::size_t(n.curve)].at(n.s + slide);
         }
     }
+    // With guardKeptPlace, a slid collapse must also hold with the kept vertex where it was:
+    // relaxation along the curve may take it back there, and an edge then over `high` would be
+    // split again in the next round (a split-collapse cycle).
+    if (guardKeptPlace && slide != 0 && !starStaysValid(m, metric, a, b, m.position(b), high, samples)) return false;
     if (!starStaysValid(m, metric, a, b, q, high, samples)) return false;
     if (q != m.position(b) && !starStaysValid(m, metric, b, a, q, high, samples)) return false;
     if (!m.collapse(a, b, q)) return false;
@@ -156,8 +160,11 @@ std::size_t splitLongEdges(HalfEdgeMesh& m, const core::MetricField* metric, dou
     return splits;
 }
 
-std::size_t collapseShortEdges(HalfEdgeMesh& m, const core::MetricField* metric, double low, double high, int samples,
-                               std::vector<int>* changedOut) {
+namespace {
+
+/// collapseShortEdges; guardKeptPlace as in tryCollapse.
+std::size_t collapsePasses(HalfEdgeMesh& m, const core::MetricField* metric, double low, double high, int samples,
+                           std::vector<int>* changedOut, bool guardKeptPlace) {
     std::size_t collapses = 0;
     std::vector<int> changed;  // the kept vertices of the previous pass's collapses and their neighbours
     for (int pass = 0; pass < 16; ++pass) {
@@ -169,9 +176,9 @@ std::size_t collapseShortEdges(HalfEdgeMesh& m, const core::MetricField* metric,
             const int h = edgeOf(m, e.a, e.b);
             if (h < 0 || edgeLength(m, metric, h, samples) >= low) continue;
             int kept = -1;
-            if (tryCollapse(m, metric, e.a, e.b, high, samples))
+            if (tryCollapse(m, metric, e.a, e.b, high, samples, guardKeptPlace))
                 kept = e.b;
-            else if (tryCollapse(m, metric, e.b, e.a, high, samples))
+            else if (tryCollapse(m, metric, e.b, e.a, high, samples, guardKeptPlace))
                 kept = e.a;
             if (kept < 0) continue;
             ++now;
@@ -183,6 +190,13 @@ std::size_t collapseShortEdges(HalfEdgeMesh& m, const core::MetricField* metric,
         if (now == 0) break;
     }
     return collapses;
+}
+
+}  // namespace
+
+std::size_t collapseShortEdges(HalfEdgeMesh& m, const core::MetricField* metric, double low, double high, int samples,
+                               std::vector<int>* changed) {
+    return collapsePasses(m, metric, low, high, samples, changed, true);
 }
 
 namespace {
@@ -272,7 +286,7 @@ bool relocate(HalfEdgeMesh& m, const core::MetricField* metric, int v, int u, do
 void bandPass(HalfEdgeMesh& m, const core::MetricField* metric, const RemeshOptions& o, RemeshRound& r) {
     const double lo = o.targetLength / std::sqrt(2.0), hi = o.targetLength * std::sqrt(2.0);
     std::vector<int> around;
-    r.collapses += collapseShortEdges(m, metric, lo, hi, o.edgeSamples, &around);
+    r.collapses += collapsePasses(m, metric, lo, hi, o.edgeSamples, &around, false);  // no round follows
     r.splits += splitLongEdges(m, metric, hi, o.edgeSamples, &around);
     if (!around.empty()) {
         std::vector<int> changed = around;

@@ -118,26 +118,33 @@ TEST(Remeshing, RejectsBadOptions) {
     EXPECT_THROW(remesh(mesh, nullptr, o), core::InputError);
 }
 
-// Lattice edges of 0.68 L: every boundary edge is short, and collapsing a boundary vertex into its
-// neighbour's place would make a 1.36 L edge, over the rounds' 4/3 L limit. A collapse along a
-// curve puts the kept vertex in the middle of the piece (1.02 L edges), so no boundary edge stays
-// outside [L / sqrt 2, L sqrt 2], with or without the band pass.
-TEST(Remeshing, ShortCurveEdgesCollapseToTheMiddleOfTheirPiece) {
+// Lattice edges of 0.68 L: every boundary edge is short, and collapsing a boundary vertex would
+// make a 1.36 L edge, over the rounds' 4/3 L limit, so the rounds leave them. The band pass
+// collapses them (1.36 L is inside [L / sqrt 2, L sqrt 2]), the kept vertex in the middle of the
+// curve piece: afterwards no boundary edge is outside the band.
+TEST(Remeshing, BandPassBringsShortCurveEdgesIntoTheBand) {
     const core::TriMesh start = testmesh::latticeSquare(10);
     const double L = 0.1 / 0.68, lo = L / std::sqrt(2.0), hi = L * std::sqrt(2.0);
+    const auto outsideOnBoundary = [&](const core::TriMesh& m) {
+        int n = 0;
+        for (const auto& [a, b] : testmesh::boundaryEdges(m)) {
+            const double len = (m.vertices[std::size_t(b)] - m.vertices[std::size_t(a)]).norm();
+            n += len < lo || len > hi;
+        }
+        return n;
+    };
     RemeshOptions o;
     o.targetLength = L;
-    o.bandPass = false;
-    core::TriMesh mesh = start;
-    remesh(mesh, nullptr, o);
-    ASSERT_TRUE(core::checkMesh(mesh).ok());
-    testmesh::expectConforming(start, mesh, {{0, 0}, {1, 0}, {1, 1}, {0, 1}});
-    const auto boundary = testmesh::boundaryEdges(mesh);
-    EXPECT_LT(boundary.size(), 40u) << "the short boundary edges were not collapsed";
-    for (const auto& [a, b] : boundary) {
-        const double len = (mesh.vertices[std::size_t(b)] - mesh.vertices[std::size_t(a)]).norm();
-        EXPECT_GE(len, lo);
-        EXPECT_LE(len, hi);
+    for (const bool band : {false, true}) {
+        core::TriMesh mesh = start;
+        o.bandPass = band;
+        remesh(mesh, nullptr, o);
+        ASSERT_TRUE(core::checkMesh(mesh).ok());
+        testmesh::expectConforming(start, mesh, {{0, 0}, {1, 0}, {1, 1}, {0, 1}});
+        if (band)
+            EXPECT_EQ(outsideOnBoundary(mesh), 0);
+        else
+            EXPECT_GT(outsideOnBoundary(mesh), 0) << "the case no longer needs the band pass";
     }
 }
 
