@@ -176,9 +176,12 @@ std::size_t collapsePasses(HalfEdgeMesh& m, const core::MetricField* metric, dou
             const int h = edgeOf(m, e.a, e.b);
             if (h < 0 || edgeLength(m, metric, h, samples) >= low) continue;
             int kept = -1;
+            // Between two interior vertices both directions test the same stars at the same
+            // midpoint: a refused collapse is not tried the other way.
+            const bool interior = m.kind(e.a) == VertexKind::Interior && m.kind(e.b) == VertexKind::Interior;
             if (tryCollapse(m, metric, e.a, e.b, high, samples, guardKeptPlace))
                 kept = e.b;
-            else if (tryCollapse(m, metric, e.b, e.a, high, samples, guardKeptPlace))
+            else if (!interior && tryCollapse(m, metric, e.b, e.a, high, samples, guardKeptPlace))
                 kept = e.a;
             if (kept < 0) continue;
             ++now;
