@@ -204,16 +204,26 @@ std::size_t collapseShortEdges(HalfEdgeMesh& m, const core::MetricField* metric,
 
 namespace {
 
-/// `sweeps` metric ODT sweeps (none when 0), from the vertices `start` lists when given, else over
-/// the whole mesh; returns the flips they made.
-std::size_t relax(HalfEdgeMesh& m, const core::MetricField* metric, int sweeps, const std::vector<int>* start) {
-    if (sweeps <= 0) return 0;
+/// What relax did: its flips and the ODT energy of the whole mesh after it (-1 when it did not run).
+struct Relaxed {
+    std::size_t flips = 0;
+    double energy = -1;
+};
+
+/// `sweeps` metric ODT sweeps (none when 0) over the whole mesh, or, when `start` is given, over
+/// the vertices it lists and those at most `rings` edges from them (SmoothingOptions::startRings);
+/// after the first sweep, the Smoother's active set (SmoothingOptions::activeMove).
+Relaxed relax(HalfEdgeMesh& m, const core::MetricField* metric, int sweeps, const std::vector<int>* start,
+              int rings = -1) {
+    if (sweeps <= 0) return {};
     SmoothingOptions s;
     s.maxIterations = sweeps;
     s.relativeTolerance = 0;
+    s.startRings = rings;
     Smoother sm(m, metric, s);
     if (start) sm.init(*start);
-    return sm.run().flips;
+    const SmoothingResult& r = sm.run();
+    return {r.flips, r.energies.back()};
 }
 
 /// Worst metric quality (4 sqrt 3 |T|_M / sum |e|^2_M, a triangle's metric the mean of its
@@ -294,7 +304,7 @@ void bandPass(HalfEdgeMesh& m, const core::MetricField* metric, const RemeshOpti
     if (!around.empty()) {
         std::vector<int> changed = around;
         r.flips += flipEdgesNear(m, metric, FlipOptions{}, around, &changed).flips;
-        r.flips += relax(m, metric, o.smoothingIterations, &changed);
+        r.flips += relax(m, metric, o.smoothingIterations, &changed, o.smoothingRings).flips;
     }
     const auto outside = [&](bool longer) { return edgesBy(m, metric, o.edgeSamples, longer, longer ? hi : lo); };
     for (const bool longer : {false, true})
@@ -353,16 +363,20 @@ bool Remesher::step() {
         r.flips += flip(f);
     }
     r.flips += flip(FlipOptions{});
-    r.flips += relax(mesh_, metric_, o.smoothingIterations, local ? &changed : nullptr);
+    const Relaxed relaxed = relax(mesh_, metric_, o.smoothingIterations, local ? &changed : nullptr, o.smoothingRings);
+    r.flips += relaxed.flips;
     const bool converged = r.splits == 0 && r.collapses == 0;
     ++result_.iterations;
-    if (o.bandPass && (converged || result_.iterations >= o.maxIterations)) bandPass(mesh_, metric_, o, r);
+    const bool band = o.bandPass && (converged || result_.iterations >= o.maxIterations);
+    if (band) bandPass(mesh_, metric_, o, r);
     const std::vector<double> lengths = metricEdgeLengths(mesh_, metric_, o.edgeSamples);
     const double lo = o.targetLength / std::sqrt(2.0), hi = o.targetLength * std::sqrt(2.0);
     const auto near = std::count_if(lengths.begin(), lengths.end(), [&](double l) { return l >= lo && l <= hi; });
     r.shareNearTarget = lengths.empty() ? 0 : double(near) / double(lengths.size());
     r.triangles = mesh_.liveTriangles();
-    r.energy = smoothingEnergy(mesh_, metric_, SmoothingMethod::Odt);
+    // The relaxation's energy (measured at its start, then changed move by move and flip by flip)
+    // unless the band pass changed the mesh after it.
+    r.energy = !band && relaxed.energy >= 0 ? relaxed.energy : smoothingEnergy(mesh_, metric_, SmoothingMethod::Odt);
     result_.rounds.push_back(r);
     if (converged) {
         result_.stop = OptimizeStop::Converged;

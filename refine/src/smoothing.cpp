@@ -91,6 +91,7 @@ void Smoother::init() {
     result_.energies.push_back(smoothingEnergy(mesh_, metric_, options_.method));
     active_.assign(std::size_t(mesh_.vertexSlots()), 1);
     start_.clear();
+    region_.clear();
     touched_.clear();
     localStart_ = false;
     initialised_ = true;
@@ -104,6 +105,18 @@ void Smoother::init(const std::vector<int>& start) {
         if (v >= 0 && v < mesh_.vertexSlots()) active_[std::size_t(v)] = 1;
     start_ = start;
     localStart_ = true;
+    if (options_.startRings < 0) return;
+    region_ = active_;
+    std::vector<int> front;
+    for (int v : start)
+        if (v >= 0 && v < mesh_.vertexSlots() && mesh_.vertexAlive(v)) front.push_back(v);
+    for (int ring = 0; ring < options_.startRings && !front.empty(); ++ring) {
+        std::vector<int> next;
+        for (int v : front)
+            for (int x : mesh_.neighbourVertices(v))
+                if (!region_[std::size_t(x)]) region_[std::size_t(x)] = 1, next.push_back(x);
+        front = std::move(next);
+    }
 }
 
 double Smoother::moveVertex(int v, double& energyChange, double& shortestEdge) {
@@ -212,11 +225,14 @@ bool Smoother::step() {
     // only the start set and its neighbours are.
     active_.resize(slots, localStart_ ? 0 : 1);
     std::vector<char> next(slots, 0);
+    const auto mark = [&](int v) {
+        if (region_.empty() || region_[std::size_t(v)]) next[std::size_t(v)] = 1;
+    };
     const auto activate = [&](int v) {
-        next[std::size_t(v)] = 1;
+        mark(v);
         mesh_.forEachOutgoing(v, [&](int h) {
-            next[std::size_t(mesh_.target(h))] = 1;
-            next[std::size_t(mesh_.target(HalfEdgeMesh::next(h)))] = 1;
+            mark(mesh_.target(h));
+            mark(mesh_.target(HalfEdgeMesh::next(h)));
         });
     };
     double maxMove = 0, change = 0;  // change: the ODT energy change of the sweep, summed move by move

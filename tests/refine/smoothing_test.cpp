@@ -261,3 +261,45 @@ TEST(Smoothing, ActiveSetSkipsVerticesWhoseStarDidNotMove) {
     }
     EXPECT_GT(fullMoved, 0);  // the full sweep does move some of them: skipping them is observable
 }
+
+// startRings: a local start with a ring limit never moves a vertex more than that many edges
+// from the start set, although without the limit the active set spreads beyond it.
+TEST(Smoothing, StartRingsBoundTheLocalSweeps) {
+    const core::TriMesh jittered = seedMesh();
+    SmoothingOptions o;
+    o.flips = false;
+    o.relativeTolerance = 0;
+    o.maxIterations = 6;
+    int centre = 0;
+    for (std::size_t v = 0; v < jittered.vertices.size(); ++v)
+        if ((jittered.vertices[v] - Point2(0.5, 0.5)).norm() <
+            (jittered.vertices[std::size_t(centre)] - Point2(0.5, 0.5)).norm())
+            centre = int(v);
+    HalfEdgeMesh probe(jittered);
+    std::vector<int> ring(std::size_t(probe.vertexSlots()), -1), front{centre};
+    ring[std::size_t(centre)] = 0;
+    for (int d = 1; !front.empty(); ++d) {
+        std::vector<int> next;
+        for (int v : front)
+            for (int x : probe.neighbourVertices(v))
+                if (ring[std::size_t(x)] < 0) ring[std::size_t(x)] = d, next.push_back(x);
+        front = next;
+    }
+    for (const int rings : {1, -1}) {
+        o.startRings = rings;
+        HalfEdgeMesh he(jittered);
+        Smoother s(he, nullptr, o);
+        s.init({centre});
+        s.run();
+        int movedBeyond = 0, movedWithin = 0;
+        for (int v = 0; v < he.vertexSlots(); ++v) {
+            const bool moved = he.position(v) != probe.position(v);
+            (ring[std::size_t(v)] > 1 ? movedBeyond : movedWithin) += moved;
+        }
+        EXPECT_GT(movedWithin, 1) << rings;
+        if (rings == 1)
+            EXPECT_EQ(movedBeyond, 0);
+        else
+            EXPECT_GT(movedBeyond, 0);
+    }
+}

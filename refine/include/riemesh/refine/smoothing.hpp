@@ -58,6 +58,9 @@ struct SmoothingOptions {
     /// the first visit far fewer vertices than at 0.1 %, for a final energy within a few tenths of
     /// a per mille of the full sweeps': docs/figures.md, "Active set in the ODT sweeps".)
     double activeMove = 0.02;
+    /// Local start (Smoother::init(start)): the sweeps visit only the start vertices and those at
+    /// most this many edges from them (the active set does not spread further); < 0 = no limit.
+    int startRings = -1;
     /// Converged when a sweep lowers the energy by less than this fraction; 0 = never.
     double relativeTolerance = 1e-7;
     bool slideCurveVertices = true;  ///< let boundary / feature-curve vertices slide along their curve
@@ -126,6 +129,7 @@ private:
     /// when not flipped; a flip appends the quad's vertices to `changed`.
     double tryFlip(int h, std::vector<int>& changed);
     std::vector<char> active_;  ///< per vertex slot: visited in the next sweep
+    std::vector<char> region_;  ///< per vertex slot: may be visited (empty: every vertex; startRings)
     std::vector<int> start_;    ///< init(start): the first sweep's vertices (empty: every vertex)
     std::vector<int> touched_;  ///< see touchedVertices()
     bool localStart_ = false;   ///< init(start) was called
