@@ -67,13 +67,18 @@ void HalfEdgeMesh::retriangulate(const std::vector<int>& oldTris, const std::vec
     };
     std::vector<Outer> outer;
     std::vector<int> verts;
-    // An outgoing half-edge outside the region for each vertex, if any (handles may point into it).
+    // An outgoing half-edge outside the region for each vertex, if any (handles may point into it):
+    // both ends of an edge shared with an outside triangle get one, since a vertex that keeps no
+    // triangle of the region (the apex of a collapsed ear) may touch the outside only as target(h).
     std::vector<std::pair<int, int>> outside;
     for (int t : oldTris)
         for (int k = 0; k < 3; ++k) {
             const int h = 3 * t + k, x = twin_[std::size_t(h)];
             if (x < 0 || !inOld(x / 3)) outer.push_back({rename(origin(h)), rename(target(h)), x});
-            if (x >= 0 && !inOld(x / 3)) outside.emplace_back(origin(h), next(x));
+            if (x >= 0 && !inOld(x / 3)) {
+                outside.emplace_back(origin(h), next(x));
+                outside.emplace_back(target(h), x);
+            }
             verts.push_back(origin(h));
         }
     std::vector<int> slots;
@@ -117,7 +122,10 @@ void HalfEdgeMesh::retriangulate(const std::vector<int>& oldTris, const std::vec
                 if (tri_[std::size_t(t)][std::size_t(k)] == v) h = 3 * t + k;
         for (const auto& [w, g] : outside)
             if (h < 0 && w == v) h = g;
-        if (h >= 0) refreshHandle(v, h);
+        if (h >= 0)
+            refreshHandle(v, h);
+        else
+            out_[std::size_t(v)] = -1;  // no triangle left: unreferenced
     }
 }
 

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
 
 using namespace riemesh;
 
@@ -190,35 +191,40 @@ double distanceToPolyline(const core::Point2& p, const std::vector<std::pair<cor
 TEST(Adapt, CoarseLevelsCoarsenFirstAndKeepTheBoundaryAndConformity) {
     // A uniform mesh of a curved domain, and a field whose metric wants most vertices on a front:
     // the first coarse level removes most of the input, the result is valid, its boundary
-    // vertices all lie on the input's boundary (arcs included) and the corners are kept.
+    // vertices all lie on the input's boundary (arcs included) and the corners are kept. The
+    // coarser canvas makes the coarse levels collapse boundary ears (a curve vertex with a
+    // single triangle), which once left the apex with a handle into the deleted triangle.
     const core::TriMesh mesh = quarterAnnulus(30);
     std::vector<double> u;
     for (const core::Point2& p : mesh.vertices) u.push_back(std::tanh(30 * (p.squaredNorm() - 0.5625)));
-    refine::AdaptOptions o;
-    o.metric.vertices = 600;
-    o.gradation = 1.5;
-    o.method = refine::AdaptMethod::Remesh;
-    const refine::AdaptResult r = refine::adaptMesh(mesh, u, {}, o);
-    ASSERT_TRUE(r.remesh.has_value());
-    ASSERT_EQ(r.remesh->coarseRemesh.size(), o.coarseLevels.size());
-    EXPECT_LT(r.remesh->coarseRemesh.front().rounds.front().triangles, mesh.triangles.size() / 4);
-    EXPECT_TRUE(r.remesh->checkAfter.ok());
-    EXPECT_NEAR(double(r.mesh.vertices.size()), 600, 60);
     const auto input = boundarySegments(mesh);
-    const auto output = boundarySegments(r.mesh);
-    for (const auto& [a, b] : output) {
-        EXPECT_LT(distanceToPolyline(a, input), 1e-12);
-        EXPECT_LT(distanceToPolyline(b, input), 1e-12);
+    for (const double spacing : {0.0, 1.0 / 256}) {
+        SCOPED_TRACE("canvas spacing " + std::to_string(spacing));
+        refine::AdaptOptions o;
+        o.metric.vertices = 600;
+        o.gradation = 1.5;
+        o.canvasSpacing = spacing;
+        o.method = refine::AdaptMethod::Remesh;
+        const refine::AdaptResult r = refine::adaptMesh(mesh, u, {}, o);
+        ASSERT_TRUE(r.remesh.has_value());
+        ASSERT_EQ(r.remesh->coarseRemesh.size(), o.coarseLevels.size());
+        EXPECT_LT(r.remesh->coarseRemesh.front().rounds.front().triangles, mesh.triangles.size() / 4);
+        EXPECT_TRUE(r.remesh->checkAfter.ok());
+        EXPECT_NEAR(double(r.mesh.vertices.size()), 600, 60);
+        for (const auto& [a, b] : boundarySegments(r.mesh)) {
+            EXPECT_LT(distanceToPolyline(a, input), 1e-12);
+            EXPECT_LT(distanceToPolyline(b, input), 1e-12);
+        }
+        for (const core::Point2& corner :
+             {core::Point2(0.5, 0), core::Point2(1, 0), core::Point2(0, 1), core::Point2(0, 0.5)})
+            EXPECT_TRUE(std::any_of(r.mesh.vertices.begin(), r.mesh.vertices.end(),
+                                    [&](const core::Point2& p) { return (p - corner).norm() < 1e-12; }));
+        // Bad coarse lengths are refused.
+        refine::MeshOptimizationOptions bad = o.mesher.steps;
+        bad.coarseRemeshLengths = {4, 0};
+        core::TriMesh copy = mesh;
+        EXPECT_THROW(refine::optimizeMesh(copy, &r.gridMetric, bad), core::InputError);
     }
-    for (const core::Point2& corner :
-         {core::Point2(0.5, 0), core::Point2(1, 0), core::Point2(0, 1), core::Point2(0, 0.5)})
-        EXPECT_TRUE(std::any_of(r.mesh.vertices.begin(), r.mesh.vertices.end(),
-                                [&](const core::Point2& p) { return (p - corner).norm() < 1e-12; }));
-    // Bad coarse lengths are refused.
-    refine::MeshOptimizationOptions bad = o.mesher.steps;
-    bad.coarseRemeshLengths = {4, 0};
-    core::TriMesh copy = mesh;
-    EXPECT_THROW(refine::optimizeMesh(copy, &r.gridMetric, bad), core::InputError);
 }
 
 TEST(Adapt, MeshCanvasSpacingIsHalfTheLargerOfTheFinestSizeAndTheShortestEdge) {

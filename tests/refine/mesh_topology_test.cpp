@@ -12,6 +12,8 @@
 #include <random>
 #include <set>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 using namespace riemesh;
 using namespace riemesh::refine;
@@ -19,12 +21,16 @@ using core::Point2;
 
 namespace {
 
-/// Every live half-edge's twin points back and runs the other way; every live vertex's
-/// handle starts at it (and is on the boundary when the vertex is).
+/// Every live half-edge's twin points back and runs the other way; every corner of a live
+/// triangle is a live vertex, and every live vertex's handle is a half-edge of a live triangle
+/// that starts at it (the boundary one when the vertex is on the boundary).
 void expectConsistent(const HalfEdgeMesh& m) {
+    std::vector<char> onBoundary(std::size_t(m.vertexSlots()), 0);
     for (int h = 0; h < 3 * m.triangleSlots(); ++h) {
         if (!m.triangleAlive(h / 3)) continue;
+        ASSERT_TRUE(m.vertexAlive(m.origin(h))) << "triangle " << h / 3 << " uses a dead vertex";
         const int g = m.twin(h);
+        if (g < 0) onBoundary[std::size_t(m.origin(h))] = 1;
         if (g < 0) continue;
         ASSERT_TRUE(m.triangleAlive(g / 3));
         EXPECT_EQ(m.twin(g), h);
@@ -34,7 +40,9 @@ void expectConsistent(const HalfEdgeMesh& m) {
     std::size_t incident = 0;
     for (int v = 0; v < m.vertexSlots(); ++v) {
         if (!m.vertexAlive(v)) continue;
-        EXPECT_EQ(m.origin(m.outgoing(v)), v);
+        ASSERT_TRUE(m.triangleAlive(m.outgoing(v) / 3)) << "vertex " << v << ": handle in a deleted triangle";
+        ASSERT_EQ(m.origin(m.outgoing(v)), v);
+        EXPECT_EQ(m.onBoundary(v), onBoundary[std::size_t(v)] != 0) << "vertex " << v;
         m.forEachOutgoing(v, [&](int) { ++incident; });
     }
     EXPECT_EQ(incident, 3 * m.liveTriangles());  // every triangle reached from each corner once
@@ -135,6 +143,63 @@ TEST(MeshTopology, FlipSplitCollapseKeepTheStructureConsistent) {
     expectConsistent(m);
     // Boundary still made of the hole and the outer square: corners are all there.
     EXPECT_EQ(countKind(m, VertexKind::Corner), 8);
+}
+
+TEST(MeshTopology, CollapsingABoundaryEarKeepsTheApexHandle) {
+    // A square fanned around its centre m, with an ear (c, a, b) hanging below its bottom side:
+    // a turns by about 11 degrees, a curve vertex with a single triangle. Collapsing a into b
+    // (or into c) deletes that triangle, and c's handle (its boundary half-edge c -> a), the
+    // apex's or the kept vertex's, must move to the new boundary edge c - b: it once stayed in
+    // the deleted slot.
+    core::TriMesh ear;
+    ear.vertices = {{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5}, {0.5, -0.05}};
+    const int c = 0, b = 1, a = 5;
+    ear.triangles = {{c, a, b}, {c, b, 4}, {b, 2, 4}, {2, 3, 4}, {3, c, 4}};
+    for (const auto& [from, to] : {std::pair(a, b), std::pair(a, c)}) {
+        HalfEdgeMesh m(ear);
+        ASSERT_EQ(m.kind(a), VertexKind::Curve);
+        ASSERT_EQ(m.kind(c), VertexKind::Corner);
+        ASSERT_TRUE(m.collapse(from, to, m.position(to)));
+        expectConsistent(m);
+        EXPECT_EQ(m.liveTriangles(), 4u);
+        const int kept = from == a && to == b ? c : b;  // the apex of the deleted ear
+        EXPECT_TRUE(m.onBoundary(kept));
+        EXPECT_EQ(m.valence(kept), 3);
+        EXPECT_NE(m.constraint(c, b), nullptr);  // the ear's two boundary edges became c - b
+        const core::TriMesh back = m.toTriMesh();
+        EXPECT_EQ(back.vertices.size(), 5u);
+        EXPECT_TRUE(core::checkMesh(back).ok()) << core::checkMesh(back).summary();
+    }
+}
+
+TEST(MeshTopology, EveryEditOfARandomSequenceKeepsTheStructureConsistent) {
+    // Random flips, splits and collapses on an annulus, the structure checked after each edit:
+    // the collapses thin it out until boundary ears appear and are collapsed too.
+    HalfEdgeMesh m(testmesh::annulus(2, 24, 0.5, 1.0));
+    std::mt19937 rng(7);
+    int ears = 0, collapses = 0;
+    for (int step = 0; step < 3000 && m.liveTriangles() > 12; ++step) {
+        const int v = int(rng() % unsigned(m.vertexSlots()));
+        if (!m.vertexAlive(v)) continue;
+        const std::vector<int> around = m.neighbourVertices(v);
+        const int w = around[rng() % around.size()];
+        if (step % 5 == 0) {
+            const int h = m.findHalfEdge(v, w);
+            if (h >= 0 && m.canFlip(h)) m.flip(h);
+        } else if (step % 5 == 1) {
+            const int h = m.findHalfEdge(v, w);
+            if (h >= 0) m.split(h, 0.5 * (m.position(v) + m.position(w)));
+        } else if (m.collapseAllowed(v, w) && collapseKeepsOrientation(m, v, w)) {
+            const bool ear = m.valence(v) == 2;
+            ASSERT_TRUE(m.collapse(v, w, m.position(w)));
+            ears += ear;
+            ++collapses;
+        }
+        expectConsistent(m);
+        if (HasFatalFailure()) return;
+    }
+    EXPECT_GT(collapses, 100);
+    EXPECT_GT(ears, 0);
 }
 
 TEST(MeshTopology, SplitOfABoundaryEdgeStaysOnTheCurve) {
