@@ -108,7 +108,8 @@ public:
     /// that moved (or a new one) is looked up again at its next use, another metric or
     /// forgetMetric() starts the cache afresh. The optimisation steps measure every triangle and
     /// edge from these (docs/design.md 2.7). The cache is mutable state: not for concurrent use.
-    const core::Tensor2& vertexMetric(int v, const core::MetricField& metric) const {
+    /// Returned by value: a later call may grow the cache (a new vertex) and move its entries.
+    core::Tensor2 vertexMetric(int v, const core::MetricField& metric) const {
         if (&metric != cachedMetric_) forgetMetric(&metric);
         const std::size_t i = std::size_t(v);
         if (i >= metricCache_.size()) metricCache_.resize(pos_.size());
