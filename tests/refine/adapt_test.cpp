@@ -192,13 +192,15 @@ TEST(Adapt, CoarseLevelsCoarsenFirstAndKeepTheBoundaryAndConformity) {
     // A uniform mesh of a curved domain, and a field whose metric wants most vertices on a front:
     // the first coarse level removes most of the input, the result is valid, its boundary
     // vertices all lie on the input's boundary (arcs included) and the corners are kept. The
-    // coarser canvas makes the coarse levels collapse boundary ears (a curve vertex with a
-    // single triangle), which once left the apex with a handle into the deleted triangle.
+    // coarse levels collapse boundary ears (a curve vertex with a single triangle), which once
+    // left the apex with a handle into the deleted triangle: on the 1/128 canvas that read out
+    // of bounds and aborted (whether it crashes depends on the memory layout; the deterministic
+    // checks are in mesh_topology_test).
     const core::TriMesh mesh = quarterAnnulus(30);
     std::vector<double> u;
     for (const core::Point2& p : mesh.vertices) u.push_back(std::tanh(30 * (p.squaredNorm() - 0.5625)));
     const auto input = boundarySegments(mesh);
-    for (const double spacing : {0.0, 1.0 / 256}) {
+    for (const double spacing : {0.0, 1.0 / 128}) {
         SCOPED_TRACE("canvas spacing " + std::to_string(spacing));
         refine::AdaptOptions o;
         o.metric.vertices = 600;
