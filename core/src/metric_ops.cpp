@@ -61,7 +61,12 @@ double frobenius(const Tensor2& t) { return std::sqrt(t.m11 * t.m11 + 2 * t.m12 
 /// M(q) <- M(q) ∩ grown M(p); true when M(q) changed by more than the tolerance.
 bool growInto(const Point2& p, const Point2& q, const Tensor2& mp, Tensor2& mq, double logBeta, double tol) {
     const double eta = 1 + mp.norm(q - p) * logBeta;
-    const Tensor2 n = intersectMetrics(mq, mp * (1 / (eta * eta)));
+    const Tensor2 grown = mp * (1 / (eta * eta));
+    // Already finer than the grown M(p) in every direction (M(q) - grown is positive
+    // semi-definite): the intersection is M(q) itself, so skip computing it.
+    const Tensor2 gap = mq - grown;
+    if (gap.m11 >= 0 && gap.m22 >= 0 && gap.m11 * gap.m22 >= gap.m12 * gap.m12) return false;
+    const Tensor2 n = intersectMetrics(mq, grown);
     if (frobenius(n - mq) <= tol * frobenius(mq)) return false;
     mq = n;
     return true;
@@ -111,13 +116,27 @@ GradationStats gradeTensors(const std::vector<Point2>& pos, const std::vector<st
 }
 
 std::vector<std::array<int, 2>> meshEdges(const TriMesh& mesh) {
+    // Each side bucketed by its smaller end (a counting sort), each bucket sorted and made
+    // unique: the edges come out in lexicographic order, as a sort of all sides would give.
+    const std::size_t n = mesh.vertices.size();
+    std::vector<int> start(n + 1, 0), to(3 * mesh.triangles.size());
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) ++start[std::size_t(std::min(t[k], t[(k + 1) % 3])) + 1];
+    for (std::size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (const auto& t : mesh.triangles)
+        for (int k = 0; k < 3; ++k) {
+            const int a = t[k], b = t[(k + 1) % 3];
+            to[std::size_t(fill[std::size_t(std::min(a, b))]++)] = std::max(a, b);
+        }
     std::vector<std::array<int, 2>> e;
-    e.reserve(mesh.triangles.size() * 3);
-    for (const auto& tri : mesh.triangles)
-        for (int k = 0; k < 3; ++k)
-            e.push_back({std::min(tri[k], tri[(k + 1) % 3]), std::max(tri[k], tri[(k + 1) % 3])});
-    std::sort(e.begin(), e.end());
-    e.erase(std::unique(e.begin(), e.end()), e.end());
+    e.reserve(to.size() / 2 + n);
+    for (std::size_t a = 0; a < n; ++a) {
+        const auto first = to.begin() + start[a], last = to.begin() + start[a + 1];
+        std::sort(first, last);
+        for (auto it = first; it != last; ++it)
+            if (it == first || *it != *(it - 1)) e.push_back({int(a), *it});
+    }
     return e;
 }
 
@@ -194,18 +213,25 @@ RecoveredDerivatives recoverDerivatives(const TriMesh& mesh, const std::vector<d
         const Point2& x0 = mesh.vertices[std::size_t(v)];
         double h = 0;
         for (int w : patch) h = std::max(h, (mesh.vertices[std::size_t(w)] - x0).norm());
-        Eigen::MatrixXd a(Eigen::Index(patch.size()), 5);
-        Eigen::VectorXd rhs(Eigen::Index(patch.size()));
-        for (std::size_t k = 0; k < patch.size(); ++k) {
-            const Point2 d = (mesh.vertices[std::size_t(patch[k])] - x0) / h;  // scaled for conditioning
-            a.row(Eigen::Index(k)) << d.x(), d.y(), 0.5 * d.x() * d.x(), d.x() * d.y(), 0.5 * d.y() * d.y();
-            rhs(Eigen::Index(k)) = values[std::size_t(patch[k])] - values[std::size_t(v)];
+        // Least squares by the normal equations of the scaled monomials, each column equilibrated
+        // (unit diagonal), so a stretched patch keeps its conditioning: the 5 x 5 system squares
+        // only the condition of the patch's shape, not of its aspect ratio.
+        Eigen::Matrix<double, 5, 5> ata = Eigen::Matrix<double, 5, 5>::Zero();
+        Eigen::Matrix<double, 5, 1> atb = Eigen::Matrix<double, 5, 1>::Zero();
+        for (int w : patch) {
+            const Point2 d = (mesh.vertices[std::size_t(w)] - x0) / h;  // scaled for conditioning
+            Eigen::Matrix<double, 5, 1> row;
+            row << d.x(), d.y(), 0.5 * d.x() * d.x(), d.x() * d.y(), 0.5 * d.y() * d.y();
+            ata.selfadjointView<Eigen::Lower>().rankUpdate(row);
+            atb += (values[std::size_t(w)] - values[std::size_t(v)]) * row;
         }
-        const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
+        ata.triangularView<Eigen::StrictlyUpper>() = ata.transpose();
+        const Eigen::Matrix<double, 5, 1> scale = ata.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+        const Eigen::ColPivHouseholderQR<Eigen::Matrix<double, 5, 5>> qr(scale.asDiagonal() * ata * scale.asDiagonal());
         if (patch.size() < 5 || qr.rank() < 5)
             throw InputError("Hessian recovery: the patch of vertex " + std::to_string(v) + " (" +
                              std::to_string(patch.size()) + " neighbours) cannot determine a quadratic");
-        const Eigen::VectorXd c = qr.solve(rhs);
+        const Eigen::Matrix<double, 5, 1> c = scale.cwiseProduct(qr.solve(scale.cwiseProduct(atb)));
         r.gradient[std::size_t(v)] = Point2(c(0), c(1)) / h;
         r.hessian[std::size_t(v)] = Tensor2(c(2), c(3), c(4)) * (1 / (h * h));
     }
@@ -507,11 +533,11 @@ MeshMetric impliedMetric(const TriMesh& mesh) {
             weight[std::size_t(v)] += w;
         }
     }
+    const auto lonely = std::find_if(weight.begin(), weight.end(), [](double w) { return !(w > 0); });
+    if (lonely != weight.end())
+        throw InputError("implied metric: vertex " + std::to_string(lonely - weight.begin()) + " is in no triangle");
     std::vector<Tensor2> m(sum.size());
-    for (std::size_t v = 0; v < m.size(); ++v) {
-        if (!(weight[v] > 0)) throw InputError("implied metric: vertex " + std::to_string(v) + " is in no triangle");
-        m[v] = tensorExp(sum[v] * (1 / weight[v]));
-    }
+    for (std::size_t v = 0; v < m.size(); ++v) m[v] = tensorExp(sum[v] * (1 / weight[v]));
     TriMesh plain = mesh;
     plain.attributeCount = 0;
     plain.attributes.clear();
