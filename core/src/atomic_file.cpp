@@ -21,8 +21,10 @@ std::string tempNameFor(const std::string& path) {
     static std::atomic<unsigned> counter{0};
     const fs::path p(path);
     std::random_device rd;
-    const std::string name = "." + p.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                             std::to_string(counter++) + "-" + std::to_string(rd() % 100000);
+    std::string name(".");
+    name += p.filename().string();
+    name +=
+        ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" + std::to_string(rd() % 100000);
     return (p.parent_path() / name).string();
 }
 

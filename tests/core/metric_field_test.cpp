@@ -39,7 +39,7 @@ TEST(MetricField, BilinearInterpolationIsExactOnAffineFields) {
     auto field = [](const Point2& p) { return Tensor2(2 + p.x(), 0.1 * p.y(), 3 + p.x() + p.y()); };
     for (std::size_t i = 0; i < t.size(); ++i) t[i] = field(g.position(i));
     const MetricField m(std::move(t));
-    for (const Point2 p : {Point2(1.2, 1.3), Point2(2.4, 1.9), Point2(1, 1), Point2(2.5, 2)}) {
+    for (const Point2& p : {Point2(1.2, 1.3), Point2(2.4, 1.9), Point2(1, 1), Point2(2.5, 2)}) {
         const Tensor2 a = m.at(p), b = field(p);
         EXPECT_NEAR(a.m11, b.m11, 1e-12);
         EXPECT_NEAR(a.m12, b.m12, 1e-12);

@@ -123,8 +123,8 @@ TEST(CliImage, OptimisationStepsKeepTheRectangleAndReportPsnr) {
     for (const auto& p : m.vertices) {
         EXPECT_TRUE(p.x() >= 0 && p.x() <= 63 && p.y() >= 0 && p.y() <= 47) << p.transpose();
     }
-    for (const riemesh::core::Point2 corner : {riemesh::core::Point2(0, 0), riemesh::core::Point2(63, 0),
-                                               riemesh::core::Point2(63, 47), riemesh::core::Point2(0, 47)})
+    for (const riemesh::core::Point2& corner : {riemesh::core::Point2(0, 0), riemesh::core::Point2(63, 0),
+                                                riemesh::core::Point2(63, 47), riemesh::core::Point2(0, 47)})
         EXPECT_NE(std::find(m.vertices.begin(), m.vertices.end(), corner), m.vertices.end()) << corner.transpose();
     std::ifstream in(d + "/edge.report.json");
     const nlohmann::json j = nlohmann::json::parse(in);
