@@ -4,6 +4,8 @@
 
 #include "riemesh/refine/mesh_topology.hpp"
 
+#include "riemesh/core/hilbert.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -13,22 +15,6 @@ namespace riemesh::refine {
 namespace {
 
 constexpr int kHilbertBits = 16;  ///< lattice of 2^16 x 2^16 cells over the bounding box
-
-/// Position of lattice point (x, y) along the Hilbert curve through a 2^kHilbertBits square
-/// (the classic quadrant-by-quadrant construction: rotate and reflect into the sub-square).
-std::uint64_t hilbertIndex(std::uint32_t x, std::uint32_t y) {
-    constexpr std::uint32_t n = 1u << kHilbertBits;
-    std::uint64_t d = 0;
-    for (std::uint32_t s = n / 2; s > 0; s /= 2) {
-        const std::uint32_t rx = (x & s) ? 1 : 0, ry = (y & s) ? 1 : 0;
-        d += std::uint64_t(s) * s * ((3 * rx) ^ ry);
-        if (ry == 0) {
-            if (rx == 1) x = n - 1 - x, y = n - 1 - y;
-            std::swap(x, y);
-        }
-    }
-    return d;
-}
 
 /// Lattice coordinate of c in [lo, lo + span] (span > 0), clamped to the lattice.
 std::uint32_t cell(double c, double lo, double span) {
@@ -49,7 +35,8 @@ std::vector<int> HalfEdgeMesh::renumberSpatially() {
     order.reserve(nv);
     for (std::size_t v = 0; v < nv; ++v)
         if (vertexAlive(int(v)))
-            order.push_back({hilbertIndex(cell(pos_[v].x(), lo.x(), span), cell(pos_[v].y(), lo.y(), span)), int(v)});
+            order.push_back(
+                {core::hilbertIndex(cell(pos_[v].x(), lo.x(), span), cell(pos_[v].y(), lo.y(), span)), int(v)});
     std::sort(order.begin(), order.end());
     std::vector<int> newV(nv, -1);
     for (std::size_t i = 0; i < order.size(); ++i) newV[std::size_t(order[i].second)] = int(i);

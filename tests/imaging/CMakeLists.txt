@@ -18,5 +18,3 @@ riemesh_test(imaging_quality_stage_test quality_stage_test.cpp LIBS riemesh::ima
 # The encoder's vertex relocation is private to the imaging library: its header is in imaging/src.
 riemesh_test(imaging_rmz_relocate_test rmz_relocate_test.cpp LIBS riemesh::imaging)
 target_include_directories(imaging_rmz_relocate_test PRIVATE ${PROJECT_SOURCE_DIR}/imaging/src)
-riemesh_test(imaging_hilbert_test hilbert_test.cpp LIBS riemesh::imaging)
-target_include_directories(imaging_hilbert_test PRIVATE ${PROJECT_SOURCE_DIR}/imaging/src)

@@ -1,11 +1,11 @@
-#include "hilbert.hpp"
+#include "riemesh/core/hilbert.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <vector>
 
-using riemesh::imaging::detail::hilbertIndex;
+using riemesh::core::hilbertIndex;
 
 // The first 4^k positions of the curve fill the 2^k x 2^k square at the origin, one cell each,
 // and consecutive positions are side neighbours (the property the mesh orders rely on).
