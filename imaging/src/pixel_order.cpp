@@ -6,7 +6,7 @@
 /// of a pass fetches the per-pixel arrays, the pixel lists and the moments from cold memory.
 /// Along the curve consecutive stars are neighbours and share their rows of pixels.
 
-#include "riemesh/core/hilbert.hpp"
+#include "riemesh/core/internal/hilbert.hpp"
 #include "pixel_mesh.hpp"
 
 #include <algorithm>
@@ -21,7 +21,7 @@ namespace {
 /// 16384 pixels a side keep distinct cells for points a pixel apart).
 std::uint64_t hilbertKey(const core::Point2& p) {
     auto cell = [](double v) { return std::uint32_t(std::clamp(std::floor(4 * v), 0.0, 65535.0)); };
-    return core::hilbertIndex(cell(p.x()), cell(p.y()));
+    return core::internal::hilbertIndex(cell(p.x()), cell(p.y()));
 }
 
 /// The permutation that sorts `keys` (ties by index): order[new] = old.

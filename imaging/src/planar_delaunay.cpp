@@ -1,6 +1,6 @@
 #include "riemesh/imaging/planar_delaunay.hpp"
 
-#include "riemesh/core/hilbert.hpp"
+#include "riemesh/core/internal/hilbert.hpp"
 #include "rmz_delaunay.hpp"
 
 #include "riemesh/core/error.hpp"
@@ -42,8 +42,8 @@ bool latticeTriangulation(core::TriMesh& m, int width, int height) {
     if (*std::min_element(corner.begin(), corner.end()) < 0) return false;
     const std::size_t n = m.vertices.size();
     auto key = [&](std::size_t i) {
-        return core::hilbertIndex(std::uint32_t(std::lround(m.vertices[i].x())),
-                                  std::uint32_t(std::lround(m.vertices[i].y())));
+        return core::internal::hilbertIndex(std::uint32_t(std::lround(m.vertices[i].x())),
+                                            std::uint32_t(std::lround(m.vertices[i].y())));
     };
     std::vector<std::size_t> order(n);
     std::iota(order.begin(), order.end(), std::size_t(0));

@@ -4,7 +4,7 @@
 
 #include "riemesh/refine/mesh_topology.hpp"
 
-#include "riemesh/core/hilbert.hpp"
+#include "riemesh/core/internal/hilbert.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -36,7 +36,8 @@ std::vector<int> HalfEdgeMesh::renumberSpatially() {
     for (std::size_t v = 0; v < nv; ++v)
         if (vertexAlive(int(v)))
             order.push_back(
-                {core::hilbertIndex(cell(pos_[v].x(), lo.x(), span), cell(pos_[v].y(), lo.y(), span)), int(v)});
+                {core::internal::hilbertIndex(cell(pos_[v].x(), lo.x(), span), cell(pos_[v].y(), lo.y(), span)),
+                 int(v)});
     std::sort(order.begin(), order.end());
     std::vector<int> newV(nv, -1);
     for (std::size_t i = 0; i < order.size(); ++i) newV[std::size_t(order[i].second)] = int(i);

@@ -1,11 +1,11 @@
-#include "riemesh/core/hilbert.hpp"
+#include "riemesh/core/internal/hilbert.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <vector>
 
-using riemesh::core::hilbertIndex;
+using riemesh::core::internal::hilbertIndex;
 
 // The first 4^k positions of the curve fill the 2^k x 2^k square at the origin, one cell each,
 // and consecutive positions are side neighbours (the property the mesh orders rely on).

@@ -124,6 +124,9 @@ std::vector<std::array<int, 2>> boundaryEdges(const TriMesh& mesh);
 /// the mean of its end tensors). A unit mesh has about 4 C / sqrt(3) triangles and B boundary
 /// vertices, and V = T / 2 + B / 2 + 1.
 double predictedVertices(const TriMesh& mesh, const std::vector<Tensor2>& tensors);
+/// The same with the mesh's vertexAreas and boundaryEdges given (computed once for many metrics).
+double predictedVertices(const TriMesh& mesh, const std::vector<Tensor2>& tensors, const std::vector<double>& area,
+                         const std::vector<std::array<int, 2>>& boundary);
 /// Area of each vertex: a third of the area of every triangle around it.
 std::vector<double> vertexAreas(const TriMesh& mesh);
 

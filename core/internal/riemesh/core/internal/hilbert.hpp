@@ -1,12 +1,13 @@
 #pragma once
 /// \file hilbert.hpp
+/// Internal (target riemesh::core_internal, not installed).
 /// Positions along a Hilbert curve: sorting points by it puts points close in the plane close in
 /// the order (memory locality of passes over a mesh, short walks of incremental insertion).
 
 #include <cstdint>
 #include <utility>
 
-namespace riemesh::core {
+namespace riemesh::core::internal {
 
 /// Distance along the Hilbert curve of order 16 (through the 65536 x 65536 lattice) of the
 /// lattice point (x, y), x and y below 65536.
@@ -24,4 +25,4 @@ inline std::uint64_t hilbertIndex(std::uint32_t x, std::uint32_t y) {
     return d;
 }
 
-}  // namespace riemesh::core
+}  // namespace riemesh::core::internal
