@@ -80,11 +80,11 @@ GradationStats gradeTensors(const std::vector<Point2>& pos, const std::vector<st
         throw InputError("gradation: beta must be a finite number > 1, got " + std::to_string(o.beta));
     if (pos.size() != t.size()) throw InputError("gradation: one tensor per point is needed");
     const double logBeta = std::log(o.beta);
-    std::vector<char> changed(t.size(), 0);
     // Gauss-Seidel sweeps over the edges, forward and backward in turn (a size constraint then
     // travels across the whole mesh in one or two sweeps whatever the edge order), skipping an
     // edge when neither end changed since it was last visited (it would change nothing). Times
-    // are visit counters: lastChange[v] when t[v] last changed, lastVisit[e] when e was.
+    // are visit counters from 1: lastChange[v] when t[v] last changed (0 = never), lastVisit[e]
+    // when e was.
     std::vector<std::size_t> lastChange(t.size(), 0), lastVisit(edges.size(), 0);
     std::size_t clock = 0;
     GradationStats s;
@@ -97,11 +97,11 @@ GradationStats gradeTensors(const std::vector<Point2>& pos, const std::vector<st
             if (s.sweeps > 1 && std::max(lastChange[ia], lastChange[ib]) < lastVisit[e]) continue;
             lastVisit[e] = ++clock;
             if (growInto(pos[ia], pos[ib], t[ia], t[ib], logBeta, o.relativeTolerance)) {
-                any = (changed[ib] = 1);
+                any = true;
                 lastChange[ib] = clock;
             }
             if (growInto(pos[ib], pos[ia], t[ib], t[ia], logBeta, o.relativeTolerance)) {
-                any = (changed[ia] = 1);
+                any = true;
                 lastChange[ia] = clock;
             }
         }
@@ -111,7 +111,7 @@ GradationStats gradeTensors(const std::vector<Point2>& pos, const std::vector<st
         }
     }
     s.sweeps = std::min(s.sweeps, o.maxSweeps);
-    s.changedTensors = std::size_t(std::count(changed.begin(), changed.end(), 1));
+    s.changedTensors = t.size() - std::size_t(std::count(lastChange.begin(), lastChange.end(), std::size_t(0)));
     return s;
 }
 
@@ -490,13 +490,18 @@ std::vector<std::array<int, 2>> boundaryEdges(const TriMesh& mesh) {
 }
 
 double predictedVertices(const TriMesh& mesh, const std::vector<Tensor2>& tensors) {
-    if (tensors.size() != mesh.vertices.size())
-        throw InputError("predicted vertices: " + std::to_string(tensors.size()) + " tensors for " +
-                         std::to_string(mesh.vertices.size()) + " vertices");
-    const std::vector<double> area = vertexAreas(mesh);
+    return predictedVertices(mesh, tensors, vertexAreas(mesh), boundaryEdges(mesh));
+}
+
+double predictedVertices(const TriMesh& mesh, const std::vector<Tensor2>& tensors, const std::vector<double>& area,
+                         const std::vector<std::array<int, 2>>& boundary) {
+    if (tensors.size() != mesh.vertices.size() || area.size() != mesh.vertices.size())
+        throw InputError("predicted vertices: " + std::to_string(tensors.size()) + " tensors and " +
+                         std::to_string(area.size()) + " areas for " + std::to_string(mesh.vertices.size()) +
+                         " vertices");
     double c = 0, b = 0;
     for (std::size_t v = 0; v < area.size(); ++v) c += area[v] * std::sqrt(tensors[v].det());
-    for (const auto& [p, q] : boundaryEdges(mesh))
+    for (const auto& [p, q] : boundary)
         b += ((tensors[std::size_t(p)] + tensors[std::size_t(q)]) * 0.5)
                  .norm(mesh.vertices[std::size_t(q)] - mesh.vertices[std::size_t(p)]);
     return 2 * c / std::sqrt(3.0) + b / 2;

@@ -38,7 +38,6 @@ void validate(const ImageValues& image, const ImageApproximationOptions& o) {
     if (o.flipRounds < 0) throw core::InputError("image approximation: flipRounds must be >= 0");
 }
 
-/// Farthest point samples: the exact boundary points first, then the FPS points.
 /// Sampling grids from this many nodes on report their progress (about a second of sampling and more).
 constexpr std::size_t kSamplingProgressNodes = std::size_t(1) << 20;
 

@@ -233,6 +233,7 @@ void designMetric(const core::TriMesh& mesh, const std::vector<double>& values,
     lp.maxAnisotropy = std::min(lp.maxAnisotropy, o.maxAnisotropy);
     const core::RecoveredDerivatives der = core::recoverDerivatives(mesh, values);
     const std::vector<double> area = core::vertexAreas(mesh);
+    const std::vector<std::array<int, 2>> boundary = core::boundaryEdges(mesh);
     const std::vector<std::array<int, 2>> edges =
         o.gradation > 0 ? core::meshEdges(mesh) : std::vector<std::array<int, 2>>{};
     std::vector<core::Tensor2> m;
@@ -242,7 +243,7 @@ void designMetric(const core::TriMesh& mesh, const std::vector<double>& values,
         for (const core::MeshMetric& other : intersectWith)
             for (std::size_t v = 0; v < m.size(); ++v) m[v] = core::intersectMetrics(m[v], other.vertex(v));
         if (o.gradation > 0) r.gradation = core::gradeTensors(mesh.vertices, edges, m, {.beta = o.gradation});
-        r.predictedVertices = core::predictedVertices(mesh, m);
+        r.predictedVertices = core::predictedVertices(mesh, m, area, boundary);
         if (!o.normaliseResult || lp.error > 0 || r.normalisationRounds >= o.maxNormalisationRounds ||
             std::abs(r.predictedVertices / target - 1) < 0.005)
             break;

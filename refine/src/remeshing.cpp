@@ -210,16 +210,14 @@ struct Relaxed {
     double energy = -1;
 };
 
-/// `sweeps` metric ODT sweeps (none when 0) over the whole mesh, or, when `start` is given, over
-/// the vertices it lists and those at most `rings` edges from them (SmoothingOptions::startRings);
-/// after the first sweep, the Smoother's active set (SmoothingOptions::activeMove).
-Relaxed relax(HalfEdgeMesh& m, const core::MetricField* metric, int sweeps, const std::vector<int>* start,
-              int rings = -1) {
+/// `sweeps` metric ODT sweeps (none when 0) over the whole mesh, or, when `start` is given,
+/// starting from the vertices it lists; after the first sweep, the Smoother's active set
+/// (SmoothingOptions::activeMove).
+Relaxed relax(HalfEdgeMesh& m, const core::MetricField* metric, int sweeps, const std::vector<int>* start) {
     if (sweeps <= 0) return {};
     SmoothingOptions s;
     s.maxIterations = sweeps;
     s.relativeTolerance = 0;
-    s.startRings = rings;
     Smoother sm(m, metric, s);
     if (start) sm.init(*start);
     const SmoothingResult& r = sm.run();
@@ -304,7 +302,7 @@ void bandPass(HalfEdgeMesh& m, const core::MetricField* metric, const RemeshOpti
     if (!around.empty()) {
         std::vector<int> changed = around;
         r.flips += flipEdgesNear(m, metric, FlipOptions{}, around, &changed).flips;
-        r.flips += relax(m, metric, o.smoothingIterations, &changed, o.smoothingRings).flips;
+        r.flips += relax(m, metric, o.smoothingIterations, &changed).flips;
     }
     const auto outside = [&](bool longer) { return edgesBy(m, metric, o.edgeSamples, longer, longer ? hi : lo); };
     for (const bool longer : {false, true})
@@ -363,7 +361,7 @@ bool Remesher::step() {
         r.flips += flip(f);
     }
     r.flips += flip(FlipOptions{});
-    const Relaxed relaxed = relax(mesh_, metric_, o.smoothingIterations, local ? &changed : nullptr, o.smoothingRings);
+    const Relaxed relaxed = relax(mesh_, metric_, o.smoothingIterations, local ? &changed : nullptr);
     r.flips += relaxed.flips;
     const bool converged = r.splits == 0 && r.collapses == 0;
     ++result_.iterations;

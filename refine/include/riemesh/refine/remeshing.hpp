@@ -34,9 +34,6 @@ struct RemeshOptions {
     /// After the first round, flip and relax only around the vertices the round's splits and
     /// collapses changed (local work); false = over the whole mesh every round.
     bool localRounds = true;
-    /// Local rounds (and the band pass) relax only the vertices the round changed and those at
-    /// most this many edges from them (SmoothingOptions::startRings); < 0 = no limit.
-    int smoothingRings = -1;
     /// After the last round, collapse the edges still shorter than L / sqrt 2 unless that makes
     /// an edge longer than L sqrt 2, split those still longer than L sqrt 2, flip and relax around
     /// them, then move an end of each edge still outside [L / sqrt 2, L sqrt 2] (the band
