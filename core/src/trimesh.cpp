@@ -30,10 +30,7 @@ void note(MeshCheck& r, std::vector<std::size_t>& kind, std::size_t t, std::size
 
 /// A half-edge a -> b as its undirected edge {min, max} with the direction in the lowest bit
 /// (vertex indices are below 2^31): sorted, the two halves of an edge are neighbours.
-std::uint64_t halfEdgeKey(int a, int b) {
-    const std::uint64_t lo = std::uint32_t(std::min(a, b)), hi = std::uint32_t(std::max(a, b));
-    return lo << 33 | hi << 1 | (a > b ? 1u : 0u);
-}
+std::uint64_t halfEdgeKey(int a, int b) { return internal::undirectedEdgeKey(a, b) << 1 | (a > b ? 1u : 0u); }
 
 /// Counts (and lists the smallest `maxListed` of) the undirected edges that more than two
 /// triangles share or that two triangles use in the same direction. `halves` (halfEdgeKey of

@@ -65,6 +65,13 @@ inline Point2 metricMidpoint(const core::MetricField* m, const Point2& p, const 
     return 0.5 * (p + q);
 }
 
+/// Quality 4 sqrt(3) |T|_M / sum |e|^2_M of abc under m (<= 0 when abc is not counter-clockwise).
+inline double metricQuality(const Point2& a, const Point2& b, const Point2& c, const Tensor2& m) {
+    const double sum = m.quad(b - a) + m.quad(c - b) + m.quad(a - c);
+    const double area = 0.5 * core::orient2d(a, b, c) * std::sqrt(std::max(m.det(), 0.0));
+    return sum > 0 ? 4 * std::sqrt(3.0) * area / sum : 0;
+}
+
 /// Strictly positive orientation, beyond the shared predicate tolerance.
 inline bool positiveTriangle(const Point2& a, const Point2& b, const Point2& c) {
     return core::internal::orientation(a, b, c).sign() == core::internal::Sign::Positive;

@@ -238,9 +238,7 @@ double starQuality(const HalfEdgeMesh& m, const core::MetricField* metric, int v
         }
         const core::Tensor2 t =
             detail::meanTensor(mq, detail::vertexTensor(m, metric, b), detail::vertexTensor(m, metric, c));
-        const double sum = t.quad(pb - q) + t.quad(pc - pb) + t.quad(q - pc);
-        const double area = 0.5 * core::orient2d(q, pb, pc) * std::sqrt(std::max(t.det(), 0.0));
-        worst = std::min(worst, sum > 0 ? 4 * std::sqrt(3.0) * area / sum : 0.0);
+        worst = std::min(worst, detail::metricQuality(q, pb, pc, t));
     });
     return worst;
 }

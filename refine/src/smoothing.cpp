@@ -10,6 +10,7 @@
 namespace riemesh::refine {
 
 using detail::meanTensor;
+using detail::metricQuality;
 using detail::positiveTriangle;
 using detail::triangleTensor;
 
@@ -28,13 +29,6 @@ Point2 weightedCircumOffset(const Point2& a, const Point2& b, const Point2& c, c
     const Point2 adjRhs(mw.y() * ru - mu.y() * rw, -mw.x() * ru + mu.x() * rw);
     // weight * x = 0.5 cross sdet * adjRhs / (det(M) cross) = adjRhs / (2 sdet)
     return sdet > 0 ? Point2(adjRhs / (2 * sdet)) : Point2(0, 0);
-}
-
-/// Quality 4 sqrt(3) |T|_M / sum |e|^2_M of abc under m (<= 0 when abc is not counter-clockwise).
-double metricQuality(const Point2& a, const Point2& b, const Point2& c, const core::Tensor2& m) {
-    const double sum = m.quad(b - a) + m.quad(c - b) + m.quad(a - c);
-    const double area = 0.5 * core::orient2d(a, b, c) * std::sqrt(std::max(m.det(), 0.0));
-    return sum > 0 ? 4 * std::sqrt(3.0) * area / sum : 0;
 }
 
 }  // namespace
